@@ -1,0 +1,95 @@
+# Every knob of the pipeline. `profile` picks the training budget block used by the stages
+# (smoke: minutes, for tests and CI; full: the real results). Angles in radians unless *_deg.
+seed: 0
+profile: full
+
+env:
+  num_envs: 100          # batched envs (one MjModel, one MjData each)
+  control_dt: 0.01       # s, 100 Hz policy; physics timestep (MJCF) is 0.002 -> 5 substeps
+  nthread: 2             # MuJoCo batch threads
+  fall:
+    min_top_height: 0.9  # m, top of the robot below this = fall
+    max_tilt_deg: 45.0   # |roll| or |pitch| above this = fall
+    min_knee_height: 0.12  # m, knee (shank origin) below this = fall (knee on the ground)
+  blowup:
+    max_abs_qvel: 500.0  # |qvel| above this (or any NaN/inf, or a MuJoCo warning) = sim blow-up
+  foot_contact_eps: 0.005  # m, lowest foot corner below this = foot on the ground
+
+# Table 1 / Eq. 3 reward, one structure for all phases; each phase differs only by targets
+# and weights. A target set to null drops that component from r_h (documented extension).
+phases:
+  pushoff:
+    max_steps: 100          # 1.0 s
+    targets:
+      top_height: 2.5       # P_dh, scored on the ballistic apex h + max(vz,0)^2 / 2g (extension)
+      body_length: 1.80     # R_dh, |top - foot| fully extended
+      foot_height: 0.0      # F_dh
+      joint_angles: [0.0, 0.0, 0.0, 0.0, 0.0, -0.3]
+    ballistic_height: true
+    takeoff_bonus: true     # at takeoff, add (max_steps - t) * step reward (extension, see docs)
+    posture_roll_pitch: true
+    omega: {v: 2.0, h: 3.0, p: 0.5, c: 10.0, a: 0.5}
+    weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1}
+    init:
+      squat: [0.15, 0.6]    # phi of the squat q = (0, 0, phi, 0, 2 phi, phi)
+      joint_noise: 0.05
+      base_angle_noise: 0.03
+      base_lin_vel_noise: 0.05
+      base_ang_vel_noise: 0.1
+      joint_vel_noise: 0.1
+      vz: [0.0, 0.0]
+      foot_clearance: [0.0, 0.0]
+  flight:
+    max_steps: 150          # 1.5 s
+    targets:
+      top_height: 2.5
+      body_length: 1.75
+      foot_height: null
+      joint_angles: [0.0, 0.0, 0.15, 0.0, 0.3, 0.15]
+    ballistic_height: true
+    takeoff_bonus: false
+    posture_roll_pitch: true
+    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5}
+    weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1}
+    init:
+      squat: [0.0, 0.15]
+      joint_noise: 0.1
+      base_angle_noise: 0.05
+      base_lin_vel_noise: 0.3
+      base_ang_vel_noise: 0.5
+      joint_vel_noise: 1.0
+      vz: [3.3, 4.0]        # m/s upward at takeoff
+      foot_clearance: [0.01, 0.05]
+  landing:
+    max_steps: 100          # 1.0 s
+    targets:
+      top_height: 1.72
+      body_length: 1.70
+      foot_height: 0.0
+      joint_angles: [0.0, 0.0, 0.25, 0.0, 0.5, 0.25]
+    ballistic_height: false
+    takeoff_bonus: false
+    posture_roll_pitch: true
+    omega: {v: 2.0, h: 5.0, p: 1.0, c: 10.0, a: 0.5}
+    weights: {v: 0.2, h: 0.3, p: 0.2, c: 0.2, a: 0.1}
+    settle:
+      max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
+      max_tilt_deg: 10.0
+    init:
+      squat: [0.05, 0.3]
+      joint_noise: 0.1
+      base_angle_noise: 0.05
+      base_lin_vel_noise: 0.3
+      base_ang_vel_noise: 0.3
+      joint_vel_noise: 0.5
+      vz: [-4.0, -3.0]      # m/s downward at touchdown
+      foot_clearance: [0.0, 0.05]
+  # success of each phase episode (used in infos and eval): upright at its end
+  success:
+    pushoff_max_tilt_deg: 10.0
+    flight_max_tilt_deg: 5.0
+
+bench:
+  env_steps: 1500          # batched-env steps timed (x num_envs env steps)
+  raw_steps: 100000        # physics steps for the single-thread reference
+  dummyvec_steps: 300      # DummyVecEnv(num_envs) steps

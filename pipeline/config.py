@@ -1,0 +1,222 @@
+"""Typed view of ``params.yaml``: every knob, validated once, with errors that name the key.
+
+``load_params()`` returns a :class:`Params`; each section is a frozen dataclass so a mistyped or
+missing key fails at load time (``ConfigError: params.yaml: missing key 'phases.flight.omega.h'``)
+rather than deep inside a training run.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pipeline.errors import ConfigError
+
+PHASES: tuple[str, ...] = ("pushoff", "flight", "landing")
+PHASE_IDS: dict[str, int] = {"pushoff": 1, "flight": 2, "landing": 3}
+REWARD_TERMS: tuple[str, ...] = ("v", "h", "p", "c", "a")
+DEFAULT_PARAMS = Path("params.yaml")
+
+
+@dataclass(frozen=True)
+class FallConfig:
+    min_top_height: float
+    max_tilt_deg: float
+    min_knee_height: float
+
+
+@dataclass(frozen=True)
+class BlowupConfig:
+    max_abs_qvel: float
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    num_envs: int
+    control_dt: float
+    nthread: int
+    fall: FallConfig
+    blowup: BlowupConfig
+    foot_contact_eps: float
+
+
+@dataclass(frozen=True)
+class Targets:
+    """Phase targets of Table 1: P_dh, R_dh, F_dh (m; ``None`` drops the component), theta_d (6)."""
+
+    top_height: float | None
+    body_length: float | None
+    foot_height: float | None
+    joint_angles: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class InitConfig:
+    """Initial-state randomisation of a phase episode (ranges are [low, high])."""
+
+    squat: tuple[float, float]
+    joint_noise: float
+    base_angle_noise: float
+    base_lin_vel_noise: float
+    base_ang_vel_noise: float
+    joint_vel_noise: float
+    vz: tuple[float, float]
+    foot_clearance: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class SettleConfig:
+    max_speed: float
+    max_tilt_deg: float
+
+
+@dataclass(frozen=True)
+class PhaseConfig:
+    max_steps: int
+    targets: Targets
+    ballistic_height: bool
+    takeoff_bonus: bool
+    posture_roll_pitch: bool
+    omega: dict[str, float]
+    weights: dict[str, float]
+    init: InitConfig
+    settle: SettleConfig | None = None
+
+
+@dataclass(frozen=True)
+class SuccessConfig:
+    pushoff_max_tilt_deg: float
+    flight_max_tilt_deg: float
+
+
+@dataclass(frozen=True)
+class PhasesConfig:
+    pushoff: PhaseConfig
+    flight: PhaseConfig
+    landing: PhaseConfig
+    success: SuccessConfig
+
+
+@dataclass(frozen=True)
+class BenchConfig:
+    env_steps: int
+    raw_steps: int
+    dummyvec_steps: int
+
+
+@dataclass(frozen=True)
+class Params:
+    seed: int
+    profile: str
+    env: EnvConfig
+    phases: PhasesConfig
+    bench: BenchConfig
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def phase(self, name: str) -> PhaseConfig:
+        """The config of phase ``name`` (one of :data:`PHASES`)."""
+        check_phase(name)
+        return getattr(self.phases, name)
+
+
+def check_phase(name: str) -> str:
+    if name not in PHASES:
+        raise ConfigError(f"unknown phase {name!r}; expected one of {', '.join(PHASES)}")
+    return name
+
+
+def _convert(tp: Any, value: Any, key: str) -> Any:
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if value is None:
+            return None
+        return _convert(args[0], value, key)
+    if dataclasses.is_dataclass(tp):
+        return _build(tp, value, key)
+    if origin is tuple:
+        if not isinstance(value, list | tuple):
+            raise ConfigError(f"params.yaml: {key!r} must be a list, got {value!r}")
+        args = typing.get_args(tp)
+        n = len(value) if args[-1] is Ellipsis else len(args)
+        if len(value) != n or (key.endswith("joint_angles") and len(value) != 6):
+            want = 6 if key.endswith("joint_angles") else n
+            raise ConfigError(f"params.yaml: {key!r} must have {want} numbers, got {len(value)}")
+        return tuple(_convert(args[0], v, f"{key}[{i}]") for i, v in enumerate(value))
+    if origin is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(f"params.yaml: {key!r} must be a mapping, got {value!r}")
+        missing = [t for t in REWARD_TERMS if t not in value]
+        unknown = [k for k in value if k not in REWARD_TERMS]
+        if missing or unknown:
+            bad = missing[0] if missing else unknown[0]
+            what = "missing" if missing else "unknown"
+            raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (terms: {REWARD_TERMS})")
+        return {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"params.yaml: {key!r} must be true/false, got {value!r}")
+        return value
+    if tp in (int, float):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"params.yaml: {key!r} must be a number, got {value!r}")
+        if tp is int and float(value) != int(value):
+            raise ConfigError(f"params.yaml: {key!r} must be an integer, got {value!r}")
+        return tp(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"params.yaml: {key!r} must be a string, got {value!r}")
+        return value
+    return value
+
+
+def _build(cls: Any, raw: Any, prefix: str) -> Any:
+    if not isinstance(raw, dict):
+        raise ConfigError(f"params.yaml: {prefix or 'top level'!r} must be a mapping")
+    hints = typing.get_type_hints(cls)
+    kwargs: dict[str, Any] = {}
+    names = {f.name for f in dataclasses.fields(cls)}
+    for f in dataclasses.fields(cls):
+        key = f"{prefix}.{f.name}" if prefix else f.name
+        if f.name == "extra":
+            continue
+        if f.name not in raw:
+            has_default = f.default is not dataclasses.MISSING
+            if has_default:
+                continue
+            raise ConfigError(f"params.yaml: missing key {key!r}")
+        kwargs[f.name] = _convert(hints[f.name], raw[f.name], key)
+    unknown = [k for k in raw if k not in names]
+    if "extra" in names:
+        kwargs["extra"] = {k: raw[k] for k in unknown}
+    elif unknown:
+        key = f"{prefix}.{unknown[0]}" if prefix else unknown[0]
+        raise ConfigError(f"params.yaml: unknown key {key!r}")
+    return cls(**kwargs)
+
+
+def parse_params(raw: dict[str, Any]) -> Params:
+    """Validate a raw params mapping (as read from YAML) into :class:`Params`."""
+    return _build(Params, raw, "")
+
+
+def load_params(path: str | Path = DEFAULT_PARAMS) -> Params:
+    """Read and validate ``params.yaml``. Raises :class:`ConfigError` naming the bad key."""
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"params file not found: {path}")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc.__class__.__name__})") from None
+    return parse_params(raw or {})
+
+
+def load_raw(path: str | Path = DEFAULT_PARAMS) -> dict[str, Any]:
+    return yaml.safe_load(Path(path).read_text()) or {}

@@ -1,0 +1,303 @@
+"""Phase environments: the batched SB3 ``VecEnv`` and the single-env gymnasium ``OneLegJump-v0``.
+
+Both run the same :class:`PhaseCore` (N simulations of :class:`pipeline.sim.RobotBatch` plus a
+:class:`pipeline.phases.PhaseTask`), so env 0 of a batched env seeded ``s`` and a gymnasium env
+seeded ``s`` step identically for the same actions. Env ``i`` of a batch seeded ``s`` draws its
+initial states from ``numpy.random.default_rng(s + i)``.
+
+Observations are the paper's 22-d state (:mod:`pipeline.state`) as float32; actions are 6 values
+in [-1, 1] scaled by the motor gears to joint torques. ``infos`` carry each reward term as
+``reward/v`` ... ``reward/a`` and, at an episode end, ``is_success``, ``fall``, ``sim_blowup`` and
+``terminal_observation`` (SB3 convention).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
+
+from pipeline import state as S
+from pipeline.config import REWARD_TERMS, Params, load_params
+from pipeline.errors import JumpError
+from pipeline.phases import PhaseTask
+from pipeline.rewards import reward_terms, total_reward
+from pipeline.sim import RobotBatch
+
+OBS_SPACE = spaces.Box(-np.inf, np.inf, shape=(S.STATE_DIM,), dtype=np.float32)
+ACT_SPACE = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
+TERM_KEYS = tuple(f"reward/{k}" for k in REWARD_TERMS)
+#: initial states drawn (and grounded) per env at a time; env i's k-th episode starts from the
+#: k-th draw of default_rng(seed + i), whatever the bank size or the other envs do.
+INIT_BANK = 16
+
+
+def check_actions(actions: Any, num_envs: int) -> np.ndarray:
+    """Validate actions: shape (num_envs, 6), finite. Returns float64 clipped to [-1, 1]."""
+    a = np.asarray(actions, dtype=np.float64)
+    if a.shape != (num_envs, 6):
+        raise JumpError(f"actions must have shape ({num_envs}, 6), got {a.shape}")
+    if not np.isfinite(a).all():
+        raise JumpError("actions contain NaN or inf")
+    return np.clip(a, -1.0, 1.0)
+
+
+class PhaseCore:
+    """N phase episodes with explicit resets (no auto-reset): the engine of both env classes."""
+
+    def __init__(
+        self,
+        phase: str,
+        *,
+        num_envs: int,
+        params: Params | None = None,
+        seed: int | None = 0,
+        nthread: int | None = None,
+    ) -> None:
+        self.params = params or load_params()
+        self.task = PhaseTask(phase, self.params)
+        env = self.params.env
+        self.sim = RobotBatch(
+            num_envs=num_envs,
+            control_dt=env.control_dt,
+            nthread=env.nthread if nthread is None else nthread,
+            max_abs_qvel=env.blowup.max_abs_qvel,
+        )
+        self.num_envs = num_envs
+        self.steps = np.zeros(num_envs, np.int64)
+        self.max_tilt = np.zeros(num_envs)
+        self.prev_action = np.zeros((num_envs, 6))
+        self._rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(num_envs)]
+        nstate = self.sim.batch.nstate
+        self._bank_rows = np.empty((num_envs, INIT_BANK, nstate))
+        self._bank_obs = np.empty((num_envs, INIT_BANK, S.STATE_DIM))
+        self._bank_next = np.full(num_envs, INIT_BANK, np.int64)
+
+    def seed(self, seeds: Sequence[int | None]) -> None:
+        for i, s in enumerate(seeds):
+            if s is not None:
+                self._rngs[i] = np.random.default_rng(s)
+                self._bank_next[i] = INIT_BANK
+
+    def _refill(self, i: int) -> None:
+        """Draw env i's next INIT_BANK initial states from its own generator (so env i's
+        episodes depend on its seed alone), grounded once, ready to write on reset."""
+        u = self._rngs[i].random((INIT_BANK, PhaseTask.draws()))
+        rows = self.sim.make_rows(*self.task.sample_initial(u))
+        self._bank_rows[i] = rows
+        self._bank_obs[i] = S.build_state(*self.sim.rows_qpos_qvel(rows))
+        self._bank_next[i] = 0
+
+    def reset(self, ids: np.ndarray | None = None) -> np.ndarray:
+        """Start new episodes in ``ids`` (default all). Returns their states, (len(ids), 22)."""
+        ids = np.arange(self.num_envs) if ids is None else np.asarray(ids, np.int64)
+        for i in ids[self._bank_next[ids] >= INIT_BANK]:
+            self._refill(int(i))
+        k = self._bank_next[ids]
+        self._bank_next[ids] += 1
+        self.sim.write_rows(ids, self._bank_rows[ids, k])
+        st = self._bank_obs[ids, k]
+        self.steps[ids] = 0
+        self.prev_action[ids] = 0.0
+        self.max_tilt[ids] = np.maximum(np.abs(st[:, S.ROLL]), np.abs(st[:, S.PITCH]))
+        return st
+
+    def step(self, action: np.ndarray) -> dict[str, np.ndarray]:
+        """One control step of all N envs with checked actions (N, 6). Returns per-env arrays:
+        ``state`` (N, 22), ``reward``, ``terms`` (dict of (N,)), ``terminated``, ``truncated``,
+        ``success``, ``fall``, ``blowup`` (N,)."""
+        blowup = self.sim.step(action)
+        st = self.sim.state()
+        if blowup.any():
+            st[blowup] = np.nan_to_num(st[blowup], nan=0.0, posinf=0.0, neginf=0.0)
+        self.steps += 1
+        self.max_tilt = np.maximum(self.max_tilt, np.maximum(np.abs(st[:, S.ROLL]), np.abs(st[:, S.PITCH])))
+        terms = reward_terms(self.task.cfg, st, self.sim.kinematics(), action, self.prev_action)
+        reward = total_reward(self.task.cfg, terms)
+        out = self.task.outcome(st, self.sim.foot_min_z(), self.sim.knee_z(), self.steps, self.max_tilt)
+        reward = reward * (1.0 + out.bonus_steps)
+        reward[blowup] = 0.0
+        for k in terms:
+            terms[k][blowup] = 0.0
+        self.prev_action = action.copy()
+        return {
+            "state": st,
+            "reward": reward,
+            "terms": terms,
+            "terminated": out.terminated | blowup,
+            "truncated": out.truncated & ~blowup,
+            "success": out.success & ~blowup,
+            "fall": out.fall & ~blowup,
+            "blowup": blowup,
+        }
+
+
+class BatchedJumpEnv(VecEnv):
+    """SB3 ``VecEnv`` of N phase episodes on one MjModel / N MjData, with auto-reset.
+
+    Args:
+        phase: ``pushoff``, ``flight`` or ``landing``.
+        num_envs: N (default ``params.env.num_envs``, 100).
+        params: validated params (default: ``params.yaml`` in the working directory).
+        seed: base seed; env i uses ``seed + i``.
+        nthread: MuJoCo batch threads (default ``params.env.nthread``).
+    """
+
+    def __init__(
+        self,
+        phase: str = "pushoff",
+        *,
+        num_envs: int | None = None,
+        params: Params | None = None,
+        seed: int | None = 0,
+        nthread: int | None = None,
+    ) -> None:
+        params = params or load_params()
+        n = params.env.num_envs if num_envs is None else num_envs
+        self.core = PhaseCore(phase, num_envs=n, params=params, seed=seed, nthread=nthread)
+        self.phase = phase
+        self.render_mode = None
+        super().__init__(n, OBS_SPACE, ACT_SPACE)
+        self._actions: np.ndarray | None = None
+        self.episodes_done = 0
+        self.blowups = 0
+
+    @property
+    def model(self):
+        return self.core.sim.model
+
+    def reset(self) -> np.ndarray:
+        self.core.seed(self._seeds)
+        self._reset_seeds()
+        self._reset_options()
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        return self.core.reset().astype(np.float32)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = check_actions(actions, self.num_envs)
+
+    def step_wait(self) -> VecEnvStepReturn:
+        if self._actions is None:
+            raise JumpError("step_wait called without step_async")
+        r = self.core.step(self._actions)
+        self._actions = None
+        t = r["terms"]
+        kv, kh, kp, kc, ka = TERM_KEYS
+        infos: list[dict[str, Any]] = [
+            {kv: v, kh: h, kp: p, kc: c, ka: a}
+            for v, h, p, c, a in zip(*(t[k].tolist() for k in REWARD_TERMS), strict=True)
+        ]
+        done = r["terminated"] | r["truncated"]
+        obs = r["state"]
+        idx = np.flatnonzero(done)
+        if idx.size:
+            terminal = obs[idx].astype(np.float32)
+            for j, i in enumerate(idx):
+                info = infos[i]
+                info["terminal_observation"] = terminal[j]
+                info["TimeLimit.truncated"] = bool(r["truncated"][i])
+                info["is_success"] = bool(r["success"][i])
+                info["fall"] = bool(r["fall"][i])
+                info["sim_blowup"] = bool(r["blowup"][i])
+                info["episode_steps"] = int(self.core.steps[i])
+            obs[idx] = self.core.reset(idx)
+            self.episodes_done += idx.size
+            self.blowups += int(r["blowup"].sum())
+        return obs.astype(np.float32), r["reward"].astype(np.float32), done, infos
+
+    def close(self) -> None:
+        pass
+
+    # ---- the VecEnv attribute plumbing: one object serves every index
+    def _n(self, indices: VecEnvIndices) -> int:
+        return len(list(self._get_indices(indices)))
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        return [getattr(self, attr_name)] * self._n(indices)
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        setattr(self, attr_name, value)
+
+    def env_method(self, method_name: str, *args, indices: VecEnvIndices = None, **kwargs) -> list:
+        return [getattr(self, method_name)(*args, **kwargs) for _ in range(self._n(indices))]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False] * self._n(indices)
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs
+
+
+class OneLegJumpEnv(gym.Env):
+    """Single-env gymnasium version (``gym.make("OneLegJump-v0", phase="flight")``).
+
+    Exposes ``.model`` (MjModel) and ``.data`` (a fresh copy of the MjData) like gymnasium's
+    MuJoCo envs. ``params`` may be a :class:`Params` or a path to a params YAML file.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
+
+    def __init__(
+        self,
+        phase: str = "pushoff",
+        params: Params | str | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        if isinstance(params, str):
+            params = load_params(params)
+        self.core = PhaseCore(phase, num_envs=1, params=params, seed=None, nthread=0)
+        self.phase = phase
+        self.observation_space = OBS_SPACE
+        self.action_space = ACT_SPACE
+        self.render_mode = render_mode
+        self._renderer = None
+        self._data = None
+
+    @property
+    def model(self):
+        return self.core.sim.model
+
+    @property
+    def data(self):
+        self._data = self.core.sim.get_data(0, self._data)
+        return self._data
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self.core.seed([seed])
+        obs = self.core.reset()[0].astype(np.float32)
+        return obs, {}
+
+    def step(self, action):
+        a = check_actions(np.asarray(action).reshape(1, -1), 1)
+        r = self.core.step(a)
+        info: dict[str, Any] = {
+            k: float(r["terms"][t][0]) for k, t in zip(TERM_KEYS, REWARD_TERMS, strict=True)
+        }
+        terminated, truncated = bool(r["terminated"][0]), bool(r["truncated"][0])
+        if terminated or truncated:
+            info.update(
+                is_success=bool(r["success"][0]),
+                fall=bool(r["fall"][0]),
+                sim_blowup=bool(r["blowup"][0]),
+            )
+        obs = r["state"][0].astype(np.float32)
+        return obs, float(r["reward"][0]), terminated, truncated, info
+
+    def render(self):
+        import mujoco
+
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, 240, 320)
+        self._renderer.update_scene(self.data, camera="side")
+        return self._renderer.render()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

@@ -1,0 +1,148 @@
+"""Phase episodes for training each expert: initial-state distributions and termination rules.
+
+* push-off (1): from a randomised crouch standing on the floor until takeoff (foot clearly off the
+  floor while moving up). Success: takeoff with |roll|, |pitch| below ``pushoff_max_tilt_deg``.
+  Extension: at takeoff the step reward is paid for every remaining step of the horizon
+  (``takeoff_bonus``), so delaying takeoff on the ground never pays more than a good takeoff.
+* flight (2): from a takeoff-like state (upward vz, foot just off the floor) until touchdown.
+  Success: touches down on the foot, no fall, |roll|, |pitch| stayed below ``flight_max_tilt_deg``.
+* landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
+  Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``.
+
+A fall (any phase) ends the episode: top below ``fall.min_top_height``, |roll| or |pitch| above
+``fall.max_tilt_deg``, or the knee on the floor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline import state as S
+from pipeline.config import Params, check_phase
+from pipeline.errors import ConfigError
+from pipeline.robot import squat_pose
+from pipeline.state import rpy_to_quat
+
+#: number of uniform draws per reset: squat 1, joints 6, rpy 3, lin vel 3, vz 1, ang vel 3,
+#: joint vel 6, clearance 1
+_DRAWS = 24
+
+
+@dataclass
+class PhaseOutcome:
+    """What one control step meant for the phase episode, each (N,)."""
+
+    terminated: np.ndarray
+    truncated: np.ndarray
+    success: np.ndarray
+    fall: np.ndarray
+    bonus_steps: np.ndarray  # extra step rewards paid (takeoff bonus), float
+
+
+class PhaseTask:
+    """Initial states and termination of one phase's training episode."""
+
+    def __init__(self, phase: str, params: Params) -> None:
+        self.phase = check_phase(phase)
+        self.params = params
+        self.cfg = params.phase(phase)
+        self.fall_cfg = params.env.fall
+        self.contact_eps = params.env.foot_contact_eps
+        if self.phase == "landing" and self.cfg.settle is None:
+            raise ConfigError("params.yaml: missing key 'phases.landing.settle'")
+        self._lo, self._span = self._init_bounds()
+
+    def _init_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Low and span of the 24 sampled quantities (see ``sample_initial``)."""
+        ini = self.cfg.init
+        lo = np.empty(_DRAWS)
+        hi = np.empty(_DRAWS)
+        sym = [
+            (slice(1, 7), ini.joint_noise),
+            (slice(7, 10), ini.base_angle_noise),
+            (slice(10, 13), ini.base_lin_vel_noise),
+            (slice(14, 17), ini.base_ang_vel_noise),
+            (slice(17, 23), ini.joint_vel_noise),
+        ]
+        for sl, a in sym:
+            lo[sl], hi[sl] = -a, a
+        for i, (a, b) in ((0, ini.squat), (13, ini.vz), (23, ini.foot_clearance)):
+            lo[i], hi[i] = a, b
+        return lo, hi - lo
+
+    def sample_initial(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Map uniform draws u (n, 24) in [0, 1) to (qpos (n, 13), qvel (n, 12), clearance (n,)).
+
+        Draws, in order: squat depth phi; 6 joint-angle offsets; roll, pitch, yaw; base linear
+        velocity noise (3); vz; base angular velocity (3); joint velocities (6); foot clearance.
+        Each is uniform on its range in ``params.phases.<phase>.init`` (noise: symmetric +-).
+        """
+        x = self._lo + u * self._span
+        n = u.shape[0]
+        qpos = np.zeros((n, 13))
+        qpos[:, 7:13] = squat_pose(x[:, 0]) + x[:, 1:7]
+        qpos[:, 3:7] = rpy_to_quat(x[:, 7:10])
+        qvel = x[:, 10:22].copy()
+        qvel[:, 2] += x[:, 13]
+        qvel[:, 3:6] = x[:, 14:17]
+        qvel[:, 6:12] = x[:, 17:23]
+        return qpos, qvel, x[:, 23]
+
+    def fallen(self, state: np.ndarray, knee_z: np.ndarray) -> np.ndarray:
+        f = self.fall_cfg
+        tilt = np.deg2rad(f.max_tilt_deg)
+        return (
+            (state[:, S.H] < f.min_top_height)
+            | (np.abs(state[:, S.ROLL]) > tilt)
+            | (np.abs(state[:, S.PITCH]) > tilt)
+            | (knee_z < f.min_knee_height)
+        )
+
+    def outcome(
+        self,
+        state: np.ndarray,
+        foot_min_z: np.ndarray,
+        knee_z: np.ndarray,
+        steps: np.ndarray,
+        max_tilt: np.ndarray,
+    ) -> PhaseOutcome:
+        """Termination and success after a step.
+
+        Args:
+            state: (N, 22) state after the step.
+            foot_min_z: (N,) lowest foot corner height.
+            knee_z: (N,) knee height.
+            steps: (N,) steps taken in the episode, including this one.
+            max_tilt: (N,) largest max(|roll|, |pitch|) so far in the episode, rad.
+        """
+        n = state.shape[0]
+        fall = self.fallen(state, knee_z)
+        timeout = steps >= self.cfg.max_steps
+        bonus = np.zeros(n)
+        succ_cfg = self.params.phases.success
+        tilt_now = np.maximum(np.abs(state[:, S.ROLL]), np.abs(state[:, S.PITCH]))
+        if self.phase == "pushoff":
+            takeoff = (foot_min_z > self.contact_eps + 0.01) & (state[:, 3] > 0.0) & ~fall
+            terminated = takeoff | fall
+            success = takeoff & (tilt_now < np.deg2rad(succ_cfg.pushoff_max_tilt_deg))
+            if self.cfg.takeoff_bonus:
+                bonus = np.where(takeoff, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
+        elif self.phase == "flight":
+            touchdown = (foot_min_z < self.contact_eps) & ~fall
+            terminated = touchdown | fall
+            success = touchdown & (max_tilt < np.deg2rad(succ_cfg.flight_max_tilt_deg))
+        else:
+            settle = self.cfg.settle
+            terminated = fall
+            speed = np.linalg.norm(state[:, S.LIN_VEL], axis=1)
+            success = (
+                timeout & ~fall & (speed < settle.max_speed) & (tilt_now < np.deg2rad(settle.max_tilt_deg))
+            )
+        truncated = timeout & ~terminated
+        return PhaseOutcome(terminated, truncated, success, fall, bonus)
+
+    @staticmethod
+    def draws() -> int:
+        return _DRAWS

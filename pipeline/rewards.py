@@ -1,0 +1,88 @@
+"""The phase reward of paper Table 1 / Eq. 3, as a dict of named terms computed vectorised.
+
+R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kernel:
+
+* ``r_v = exp(-w_v (vx^2 + vy^2))`` -- horizontal base velocity;
+* ``r_h = exp(-w_h (|P_dh - P_h|^2 + |R_dh - R_h|^2 + |F_dh - F_h|^2))`` -- top height, body length
+  (|top - foot|) and foot height against the phase targets. Extensions: with
+  ``ballistic_height`` the top height is scored on the ballistic apex ``h + max(vz, 0)^2 / 2g``
+  (rewards takeoff speed towards the target apex); a target set to ``null`` drops its component;
+* ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 [+ roll^2 + pitch^2]))`` -- posture; roll and pitch
+  join when ``posture_roll_pitch`` (the paper's text: keep the upper body upright);
+* ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot;
+* ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline import state as S
+from pipeline.config import REWARD_TERMS, PhaseConfig
+from pipeline.robot import GRAVITY
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Positions the rewards need beyond the state, each (N, 3) in the world frame."""
+
+    top: np.ndarray
+    foot: np.ndarray
+    com: np.ndarray
+
+
+def ballistic_apex(state: np.ndarray) -> np.ndarray:
+    """Apex of the top if the body flew ballistically from here: h + max(vz, 0)^2 / 2g, (N,)."""
+    vz = np.maximum(state[:, 3], 0.0)
+    return state[:, S.H] + vz * vz / (2 * GRAVITY)
+
+
+def reward_terms(
+    cfg: PhaseConfig,
+    state: np.ndarray,
+    kin: Kinematics,
+    action: np.ndarray,
+    prev_action: np.ndarray,
+) -> dict[str, np.ndarray]:
+    """The five kernels r_v, r_h, r_p, r_c, r_a for N envs: each (N,) in (0, 1].
+
+    Args:
+        cfg: the phase's targets and kernel widths (``cfg.omega``).
+        state: (N, 22) states, :mod:`pipeline.state` layout.
+        kin: top, foot and CoM positions, (N, 3) each.
+        action: (N, 6) actions in [-1, 1]; prev_action the previous step's, (N, 6).
+    """
+    om, tg = cfg.omega, cfg.targets
+    v = state[:, 1:3]
+    v2 = np.einsum("ij,ij->i", v, v)
+    h_err = np.zeros(state.shape[0])
+    if tg.top_height is not None:
+        h = ballistic_apex(state) if cfg.ballistic_height else state[:, S.H]
+        h_err += (tg.top_height - h) ** 2
+    if tg.body_length is not None:
+        d = kin.top - kin.foot
+        h_err += (tg.body_length - np.sqrt(np.einsum("ij,ij->i", d, d))) ** 2
+    if tg.foot_height is not None:
+        h_err += (tg.foot_height - kin.foot[:, 2]) ** 2
+    dq = np.asarray(tg.joint_angles) - state[:, S.JOINT_POS]
+    p_err = np.einsum("ij,ij->i", dq, dq)
+    if cfg.posture_roll_pitch:
+        p_err += state[:, S.ROLL] ** 2 + state[:, S.PITCH] ** 2
+    dc = kin.com[:, :2] - kin.foot[:, :2]
+    da = action - prev_action
+    c_err = np.einsum("ij,ij->i", dc, dc)
+    a_err = np.einsum("ij,ij->i", da, da)
+    return {
+        "v": np.exp(-om["v"] * v2),
+        "h": np.exp(-om["h"] * h_err),
+        "p": np.exp(-om["p"] * p_err),
+        "c": np.exp(-om["c"] * c_err),
+        "a": np.exp(-om["a"] * a_err),
+    }
+
+
+def total_reward(cfg: PhaseConfig, terms: dict[str, np.ndarray]) -> np.ndarray:
+    """Eq. 3: the weighted sum of the terms, (N,)."""
+    return sum(cfg.weights[k] * terms[k] for k in REWARD_TERMS)

@@ -1,0 +1,55 @@
+"""params.yaml validation: bad keys fail at load time with the key's name."""
+
+import copy
+
+import pytest
+import yaml
+
+from pipeline.config import load_params, load_raw, parse_params
+from pipeline.errors import ConfigError
+from tests.conftest import ROOT
+
+
+@pytest.fixture()
+def raw():
+    return copy.deepcopy(load_raw(ROOT / "params.yaml"))
+
+
+def test_loads(params):
+    assert params.env.num_envs == 100
+    assert params.phase("pushoff").targets.top_height == 2.5
+
+
+@pytest.mark.parametrize(
+    "mutate, msg",
+    [
+        (lambda r: r["phases"]["flight"]["omega"].pop("h"), "missing key 'phases.flight.omega.h'"),
+        (lambda r: r["env"].pop("num_envs"), "missing key 'env.num_envs'"),
+        (lambda r: r["env"].__setitem__("num_env", 3), "unknown key 'env.num_env'"),
+        (lambda r: r["env"].__setitem__("num_envs", "many"), "'env.num_envs' must be a number"),
+        (
+            lambda r: r["phases"]["landing"]["targets"].__setitem__("joint_angles", [0, 1]),
+            "must have 6 numbers",
+        ),
+        (lambda r: r["phases"]["pushoff"]["omega"].__setitem__("z", 1.0), "unknown key"),
+    ],
+)
+def test_bad_params_name_the_key(raw, mutate, msg):
+    mutate(raw)
+    with pytest.raises(ConfigError, match=msg.replace("(", r"\(")):
+        parse_params(raw)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        load_params(tmp_path / "nope.yaml")
+
+
+def test_bad_yaml(tmp_path):
+    p = tmp_path / "p.yaml"
+    p.write_text("seed: [1,\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_params(p)
+    p.write_text(yaml.safe_dump({"seed": 0}))
+    with pytest.raises(ConfigError, match="missing key"):
+        load_params(p)

@@ -1,0 +1,174 @@
+"""The batched VecEnv and the gymnasium env: API, checkers, determinism, blow-ups, bad input."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from stable_baselines3.common.vec_env import VecEnv
+
+import pipeline  # noqa: F401  (registers OneLegJump-v0)
+from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
+from pipeline.errors import JumpError
+from pipeline.phases import PhaseTask
+
+PHASES = ["pushoff", "flight", "landing"]
+
+
+@pytest.mark.parametrize("phase", PHASES)
+def test_batched_env_is_an_sb3_vecenv(params, phase):
+    env = BatchedJumpEnv(phase, num_envs=8, params=params, seed=3)
+    assert isinstance(env, VecEnv) and env.num_envs == 8
+    obs = env.reset()
+    assert obs.shape == (8, 22) and obs.dtype == np.float32
+    rng = np.random.default_rng(0)
+    saw_done = False
+    for _ in range(160):
+        obs, rew, done, infos = env.step(rng.uniform(-1, 1, (8, 6)).astype(np.float32))
+        assert obs.shape == (8, 22) and rew.shape == (8,) and done.shape == (8,)
+        assert np.isfinite(obs).all() and np.isfinite(rew).all()
+        assert all(f"reward/{k}" in infos[0] for k in "vhpca")
+        for i in np.flatnonzero(done):
+            saw_done = True
+            info = infos[i]
+            assert info["terminal_observation"].shape == (22,)
+            assert {"is_success", "fall", "sim_blowup", "TimeLimit.truncated"} <= set(info)
+            # auto-reset: the returned obs is a fresh episode's start, not the terminal one
+            assert not np.array_equal(obs[i], info["terminal_observation"])
+    assert saw_done
+
+
+@pytest.mark.parametrize("phase", PHASES)
+def test_initial_states_follow_the_phase(params, phase):
+    env = BatchedJumpEnv(phase, num_envs=20, params=params, seed=0)
+    obs = env.reset()
+    foot = env.core.sim.foot_min_z()
+    lo, hi = params.phase(phase).init.foot_clearance
+    assert (foot > lo - 1e-6).all() and (foot < hi + 1e-6).all()
+    vlo, vhi = params.phase(phase).init.vz
+    noise = params.phase(phase).init.base_lin_vel_noise
+    assert (obs[:, 3] > vlo - noise - 1e-5).all() and (obs[:, 3] < vhi + noise + 1e-5).all()
+
+
+def test_same_seed_same_rollout_other_seed_differs(params):
+    def run(seed):
+        env = BatchedJumpEnv("landing", num_envs=4, params=params, seed=seed)
+        out = [env.reset()]
+        acts = np.random.default_rng(1).uniform(-1, 1, (60, 4, 6)).astype(np.float32)
+        for a in acts:
+            out.append(env.step(a)[0])
+        return np.stack(out)
+
+    np.testing.assert_array_equal(run(5), run(5))
+    assert not np.array_equal(run(5), run(6))
+
+
+def test_seed_method_reseeds(params):
+    env = BatchedJumpEnv("pushoff", num_envs=3, params=params, seed=0)
+    env.seed(42)
+    a = env.reset()
+    env.seed(42)
+    np.testing.assert_array_equal(a, env.reset())
+
+
+def test_gym_env_steps_like_env_0_of_the_batch(params):
+    seed = 11
+    batch = BatchedJumpEnv("flight", num_envs=5, params=params, seed=seed)
+    single = OneLegJumpEnv("flight", params=params)
+    ob_b = batch.reset()
+    ob_s, _ = single.reset(seed=seed)
+    np.testing.assert_array_equal(ob_s, ob_b[0])
+    rng = np.random.default_rng(0)
+    episodes = 0
+    for _ in range(400):
+        a = rng.uniform(-1, 1, (5, 6)).astype(np.float32)
+        ob_b, r_b, d_b, info_b = batch.step(a)
+        ob_s, r_s, term, trunc, _ = single.step(a[0])
+        assert d_b[0] == (term or trunc)
+        assert r_s == pytest.approx(float(r_b[0]), rel=1e-6)
+        if d_b[0]:
+            np.testing.assert_array_equal(ob_s, info_b[0]["terminal_observation"])
+            ob_s, _ = single.reset()
+            episodes += 1
+        np.testing.assert_array_equal(ob_s, ob_b[0])
+    assert episodes >= 2  # identical across auto-resets too
+
+
+@pytest.mark.parametrize("phase", PHASES)
+def test_gym_and_sb3_env_checkers_pass(params, phase):
+    env = gym.make("OneLegJump-v0", phase=phase, params=params)
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(OneLegJumpEnv(phase, params=params), warn=True)
+    assert env.unwrapped.model.nu == 6
+    assert env.unwrapped.data.qpos.shape == (13,)
+
+
+def test_blowup_terminates_that_env_only_and_never_leaks_nan(params):
+    env = BatchedJumpEnv("flight", num_envs=4, params=params, seed=0)
+    env.reset()
+    sim = env.core.sim
+    qvel = sim.qvel
+    qvel[2, :] = np.nan
+    obs, rew, done, infos = env.step(np.zeros((4, 6), np.float32))
+    assert done[2] and infos[2]["sim_blowup"] and not infos[2]["is_success"]
+    assert not done[[0, 1, 3]].any()
+    assert np.isfinite(obs).all() and np.isfinite(rew).all() and rew[2] == 0
+    assert np.isfinite(infos[2]["terminal_observation"]).all()
+    assert env.blowups == 1
+    qvel[1, 7] = 1e6  # absurd speed
+    _, _, done, infos = env.step(np.zeros((4, 6), np.float32))
+    assert done[1] and infos[1]["sim_blowup"] and env.blowups == 2
+
+
+@pytest.mark.parametrize(
+    "actions, msg",
+    [(np.zeros((3, 5)), "shape"), (np.full((4, 6), np.nan), "NaN"), (np.zeros(6), "shape")],
+)
+def test_bad_actions_raise_one_line(params, actions, msg):
+    env = BatchedJumpEnv("pushoff", num_envs=4, params=params)
+    env.reset()
+    with pytest.raises(JumpError, match=msg):
+        env.step(actions)
+
+
+def test_unknown_phase(params):
+    with pytest.raises(JumpError, match="unknown phase 'jump'"):
+        BatchedJumpEnv("jump", num_envs=2, params=params)
+    with pytest.raises(JumpError):
+        gym.make("OneLegJump-v0", phase="hop", params=params)
+
+
+def test_pushoff_takeoff_ends_episode_with_bonus(params):
+    """A scripted full-torque extension takes off: the episode ends as a success with the
+    takeoff bonus, and a lazy policy that never leaves the ground earns less."""
+    from pipeline import state as S
+
+    def episode(policy):
+        env = BatchedJumpEnv("pushoff", num_envs=1, params=params, seed=0)
+        obs = env.reset()
+        ret = 0.0
+        for _ in range(params.phase("pushoff").max_steps):
+            obs_prev = obs
+            obs, r, d, info = env.step(policy(obs_prev))
+            ret += float(r[0])
+            if d[0]:
+                return ret, info[0]
+        raise AssertionError("episode did not end")
+
+    from pipeline.robot import torque_limits
+
+    gear = torque_limits()
+    target = np.array([0, 0, 0, 0, 0, -0.3])
+
+    def push(obs):
+        q, dq = obs[:, S.JOINT_POS], obs[:, S.JOINT_VEL]
+        return np.clip((3000 * (target - q) - 50 * dq) / gear, -1, 1).astype(np.float32)
+
+    def hold(obs):  # no torque: sags in place, never takes off
+        return np.zeros((1, 6), np.float32)
+
+    ret_push, info = episode(push)
+    assert not info["fall"] and info["episode_steps"] < 60
+    assert PhaseTask("pushoff", params).cfg.takeoff_bonus
+    ret_hold, _ = episode(hold)
+    assert ret_push > ret_hold

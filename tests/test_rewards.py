@@ -1,0 +1,88 @@
+"""Each reward term computed by hand for a known state."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pipeline import state as S
+from pipeline.rewards import Kinematics, ballistic_apex, reward_terms, total_reward
+
+
+def _known():
+    s = np.zeros((1, 22))
+    s[0, S.H] = 1.8
+    s[0, 1:4] = [0.3, -0.4, 2.0]
+    s[0, S.ROLL], s[0, S.PITCH] = 0.1, -0.2
+    s[0, S.JOINT_POS] = [0.0, 0.1, 0.2, 0.0, 0.4, 0.1]
+    kin = Kinematics(
+        top=np.array([[0.0, 0.0, 1.8]]),
+        foot=np.array([[0.1, 0.0, 0.05]]),
+        com=np.array([[0.0, 0.2, 1.0]]),
+    )
+    a = np.full((1, 6), 0.5)
+    a_prev = np.zeros((1, 6))
+    return s, kin, a, a_prev
+
+
+def test_terms_by_hand(params):
+    cfg = params.phase("pushoff")
+    s, kin, a, a_prev = _known()
+    terms = reward_terms(cfg, s, kin, a, a_prev)
+    om, tg = cfg.omega, cfg.targets
+    apex = 1.8 + 2.0**2 / (2 * 9.81)
+    body = np.sqrt(0.1**2 + 1.75**2)
+    hand = {
+        "v": np.exp(-om["v"] * (0.09 + 0.16)),
+        "h": np.exp(
+            -om["h"] * ((tg.top_height - apex) ** 2 + (tg.body_length - body) ** 2 + (0.0 - 0.05) ** 2)
+        ),
+        "p": np.exp(
+            -om["p"]
+            * (
+                sum((t - q) ** 2 for t, q in zip(tg.joint_angles, s[0, S.JOINT_POS], strict=True))
+                + 0.1**2
+                + 0.2**2
+            )
+        ),
+        "c": np.exp(-om["c"] * (0.1**2 + 0.2**2)),
+        "a": np.exp(-om["a"] * 6 * 0.25),
+    }
+    assert set(terms) == {"v", "h", "p", "c", "a"}
+    for k, v in hand.items():
+        assert terms[k][0] == pytest.approx(v, rel=1e-12), k
+    total = total_reward(cfg, terms)[0]
+    assert total == pytest.approx(sum(cfg.weights[k] * hand[k] for k in hand), rel=1e-12)
+
+
+def test_null_target_drops_component_and_no_ballistic(params):
+    cfg = params.phase("flight")
+    assert cfg.targets.foot_height is None
+    s, kin, a, a_prev = _known()
+    cfg2 = dataclasses.replace(
+        cfg, ballistic_height=False, targets=dataclasses.replace(cfg.targets, body_length=None)
+    )
+    h = reward_terms(cfg2, s, kin, a, a_prev)["h"][0]
+    assert h == pytest.approx(np.exp(-cfg.omega["h"] * (cfg.targets.top_height - 1.8) ** 2))
+
+
+def test_ballistic_apex_ignores_downward_speed():
+    s = np.zeros((2, 22))
+    s[:, 0] = 1.0
+    s[:, 3] = [3.0, -3.0]
+    np.testing.assert_allclose(ballistic_apex(s), [1.0 + 9 / 19.62, 1.0])
+
+
+def test_perfect_state_scores_one(params):
+    cfg = params.phase("landing")
+    s = np.zeros((1, 22))
+    s[0, S.H] = cfg.targets.top_height
+    s[0, S.JOINT_POS] = cfg.targets.joint_angles
+    kin = Kinematics(
+        top=np.array([[0, 0, cfg.targets.body_length]]),
+        foot=np.zeros((1, 3)),
+        com=np.array([[0, 0, 1.0]]),
+    )
+    terms = reward_terms(cfg, s, kin, np.zeros((1, 6)), np.zeros((1, 6)))
+    for k, v in terms.items():
+        assert v[0] == pytest.approx(1.0), k
