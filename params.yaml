@@ -27,7 +27,8 @@ phases:
       joint_angles: [0.0, 0.0, 0.0, 0.0, 0.0, -0.3]
     ballistic_height: true
     takeoff_bonus: true     # at takeoff, add (max_steps - t) * step reward (extension, see docs)
-    posture_roll_pitch: true
+    posture_roll_pitch: 10.0  # k_rp: weight of roll^2 + pitch^2 in r_p
+    velocity_z: false
     omega: {v: 2.0, h: 3.0, p: 0.5, c: 10.0, a: 0.5}
     weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1}
     init:
@@ -48,16 +49,17 @@ phases:
       joint_angles: [0.0, 0.0, 0.15, 0.0, 0.3, 0.15]
     ballistic_height: true
     takeoff_bonus: false
-    posture_roll_pitch: true
+    posture_roll_pitch: 30.0
+    velocity_z: false
     omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5}
     weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1}
     init:
       squat: [0.0, 0.15]
       joint_noise: 0.1
-      base_angle_noise: 0.05
+      base_angle_noise: 0.03
       base_lin_vel_noise: 0.3
-      base_ang_vel_noise: 0.5
-      joint_vel_noise: 1.0
+      base_ang_vel_noise: 0.1
+      joint_vel_noise: 0.5
       vz: [3.3, 4.0]        # m/s upward at takeoff
       foot_clearance: [0.01, 0.05]
   landing:
@@ -69,9 +71,10 @@ phases:
       joint_angles: [0.0, 0.0, 0.25, 0.0, 0.5, 0.25]
     ballistic_height: false
     takeoff_bonus: false
-    posture_roll_pitch: true
-    omega: {v: 2.0, h: 5.0, p: 1.0, c: 10.0, a: 0.5}
-    weights: {v: 0.2, h: 0.3, p: 0.2, c: 0.2, a: 0.1}
+    posture_roll_pitch: 30.0
+    velocity_z: true      # r_v includes vz (extension)
+    omega: {v: 3.0, h: 5.0, p: 1.0, c: 30.0, a: 0.5}
+    weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1}
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
       max_tilt_deg: 10.0
@@ -80,7 +83,7 @@ phases:
       joint_noise: 0.1
       base_angle_noise: 0.05
       base_lin_vel_noise: 0.3
-      base_ang_vel_noise: 0.3
+      base_ang_vel_noise: 0.15
       joint_vel_noise: 0.5
       vz: [-4.0, -3.0]      # m/s downward at touchdown
       foot_clearance: [0.0, 0.05]
@@ -93,3 +96,26 @@ bench:
   env_steps: 1500          # batched-env steps timed (x num_envs env steps)
   raw_steps: 100000        # physics steps for the single-thread reference
   dummyvec_steps: 300      # DummyVecEnv(num_envs) steps
+
+# PPO experts (SB3). Chosen for throughput on 2 cores: 100 envs x 64 steps = 6400 samples per
+# update, minibatch 1600 (4 per epoch), 5 epochs -> 20 gradient steps per update; 128x128 MLP.
+train:
+  ppo:
+    n_steps: 64
+    batch_size: 1600
+    n_epochs: 5
+    learning_rate: 0.0003
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.2
+    ent_coef: 0.0
+    vf_coef: 0.5
+    max_grad_norm: 0.5
+    net_arch: [128, 128]
+    log_std_init: -1.0
+    norm_obs: true
+    norm_reward: true
+  checkpoint_every: 10      # updates between checkpoints (resume point)
+  timesteps:
+    smoke: {pushoff: 12800, flight: 12800, landing: 12800}
+    full: {pushoff: 3000000, flight: 4000000, landing: 8000000}

@@ -142,6 +142,99 @@ def bench_env(
         console.print(f"wrote {out}")
 
 
+@app.command("train-expert")
+@user_errors
+def train_expert_cmd(
+    phase: str = typer.Argument(..., help="pushoff, flight or landing."),
+    out: Path | None = typer.Option(None, help="Expert folder (default models/experts/PHASE)."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    timesteps: int = typer.Option(0, help="Override the profile's training timesteps (0: profile)."),
+    seed: int | None = typer.Option(None, help="Seed (default: params seed)."),
+    num_envs: int = typer.Option(0, help="Envs (0: params env.num_envs)."),
+    checkpoint_every: int = typer.Option(0, help="Updates between checkpoints (0: params)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint if it exists."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Train one phase expert with SB3 PPO on the batched env (checkpoints, resumable, curves)."""
+    import dataclasses
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from pipeline.config import check_phase, load_params
+    from pipeline.experts import train_expert
+
+    p = load_params(params)
+    check_phase(phase)
+    if checkpoint_every < 0 or timesteps < 0 or num_envs < 0:
+        raise JumpError("--timesteps, --num-envs and --checkpoint-every must be >= 0")
+    if checkpoint_every:
+        p = dataclasses.replace(p, train=dataclasses.replace(p.train, checkpoint_every=checkpoint_every))
+    total = timesteps or p.budget(phase, profile)
+    out = out or Path("models/experts") / phase
+    with Progress(
+        TextColumn(f"[bold]{phase}[/]"),
+        BarColumn(),
+        TextColumn("{task.completed:,.0f}/{task.total:,.0f} steps"),
+        TextColumn("{task.fields[info]}"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+    ) as bar:
+        task = bar.add_task("train", total=total, info="")
+
+        def progress(steps: int, row: dict) -> None:
+            bar.update(
+                task,
+                completed=steps,
+                info=f"R {row['reward_mean']:.3f} succ {row['success_rate']:.2f} {row['sps']:,.0f} sps",
+            )
+
+        meta = train_expert(
+            phase,
+            p,
+            out,
+            total_timesteps=total,
+            seed=p.seed if seed is None else seed,
+            resume=resume,
+            num_envs=num_envs or None,
+            progress=progress,
+        )
+    console.print(
+        f"{phase}: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s "
+        f"({meta['timesteps'] / max(meta['wall_s'], 1e-9):,.0f} steps/s) -> {out}"
+    )
+
+
+@app.command("eval-expert")
+@user_errors
+def eval_expert_cmd(
+    phase: str = typer.Argument(..., help="pushoff, flight or landing."),
+    model: Path = typer.Option(..., help="Expert folder (or its model.zip)."),
+    episodes: int = typer.Option(100, help="Episodes (one env each)."),
+    seed: int = typer.Option(0, help="Seed of the initial states."),
+    out: Path | None = typer.Option(None, help="Write the figures as JSON here."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Judge one expert on its own phase's initial-state distribution."""
+    from pipeline.config import load_params
+    from pipeline.eval_expert import evaluate_expert
+
+    p = load_params(params)
+    if not model.exists():
+        raise JumpError(f"model not found: {model}")
+    res = evaluate_expert(phase, model, p, episodes=episodes, seed=seed)
+    t = Table(title=f"{phase} expert, {episodes} episodes, seed {seed}")
+    t.add_column("measure")
+    t.add_column("value", justify="right")
+    for k, v in res.items():
+        if isinstance(v, float | int) and not isinstance(v, bool):
+            t.add_row(k, f"{v:.4g}")
+    console.print(t)
+    if out:
+        write_json(out, res)
+        console.print(f"wrote {out}")
+
+
 def main() -> None:  # pragma: no cover
     app()
 

@@ -82,7 +82,8 @@ class PhaseConfig:
     targets: Targets
     ballistic_height: bool
     takeoff_bonus: bool
-    posture_roll_pitch: bool
+    posture_roll_pitch: float
+    velocity_z: bool
     omega: dict[str, float]
     weights: dict[str, float]
     init: InitConfig
@@ -111,13 +112,62 @@ class BenchConfig:
 
 
 @dataclass(frozen=True)
+class PPOConfig:
+    """Hyperparameters passed to ``stable_baselines3.PPO`` (plus the obs/reward normalisation)."""
+
+    n_steps: int
+    batch_size: int
+    n_epochs: int
+    learning_rate: float
+    gamma: float
+    gae_lambda: float
+    clip_range: float
+    ent_coef: float
+    vf_coef: float
+    max_grad_norm: float
+    net_arch: tuple[int, ...]
+    log_std_init: float
+    norm_obs: bool
+    norm_reward: bool
+
+
+@dataclass(frozen=True)
+class PhaseBudget:
+    pushoff: int
+    flight: int
+    landing: int
+
+
+@dataclass(frozen=True)
+class TimestepsConfig:
+    smoke: PhaseBudget
+    full: PhaseBudget
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    ppo: PPOConfig
+    checkpoint_every: int
+    timesteps: TimestepsConfig
+
+
+@dataclass(frozen=True)
 class Params:
     seed: int
     profile: str
     env: EnvConfig
     phases: PhasesConfig
     bench: BenchConfig
+    train: TrainConfig
     extra: dict[str, Any] = field(default_factory=dict)
+
+    def budget(self, phase: str, profile: str | None = None) -> int:
+        """Training timesteps of ``phase`` in ``profile`` (default: ``params.profile``)."""
+        check_phase(phase)
+        prof = profile or self.profile
+        if prof not in ("smoke", "full"):
+            raise ConfigError(f"unknown profile {prof!r}; expected smoke or full")
+        return getattr(getattr(self.train.timesteps, prof), phase)
 
     def phase(self, name: str) -> PhaseConfig:
         """The config of phase ``name`` (one of :data:`PHASES`)."""

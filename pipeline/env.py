@@ -25,7 +25,7 @@ from pipeline import state as S
 from pipeline.config import REWARD_TERMS, Params, load_params
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
-from pipeline.rewards import reward_terms, total_reward
+from pipeline.rewards import ballistic_apex, reward_terms, total_reward
 from pipeline.sim import RobotBatch
 
 OBS_SPACE = spaces.Box(-np.inf, np.inf, shape=(S.STATE_DIM,), dtype=np.float32)
@@ -136,6 +136,56 @@ class PhaseCore:
         }
 
 
+class RolloutStats:
+    """Running sums over steps and finished episodes, read (and cleared) by the training logger:
+    cheap vectorised accumulation instead of walking 100 info dicts per step."""
+
+    def __init__(self) -> None:
+        self.clear()
+
+    def clear(self) -> None:
+        self.steps = 0
+        self.reward_sum = 0.0
+        self.term_sums = dict.fromkeys(REWARD_TERMS, 0.0)
+        self.episodes = 0
+        self.successes = 0
+        self.falls = 0
+        self.blowups = 0
+        self.ep_len_sum = 0
+        self.ep_return_sum = 0.0
+
+    def add_step(self, r: dict[str, Any]) -> None:
+        self.steps += r["reward"].size
+        self.reward_sum += float(r["reward"].sum())
+        for k in REWARD_TERMS:
+            self.term_sums[k] += float(r["terms"][k].sum())
+
+    def add_episodes(
+        self, r: dict[str, Any], idx: np.ndarray, lengths: np.ndarray, returns: np.ndarray
+    ) -> None:
+        self.episodes += idx.size
+        self.successes += int(r["success"][idx].sum())
+        self.falls += int(r["fall"][idx].sum())
+        self.blowups += int(r["blowup"][idx].sum())
+        self.ep_len_sum += int(lengths.sum())
+        self.ep_return_sum += float(returns.sum())
+
+    def summary(self) -> dict[str, float]:
+        """Means since the last clear: per-step reward and terms, per-episode rates."""
+        n, e = max(self.steps, 1), max(self.episodes, 1)
+        out = {"reward_mean": self.reward_sum / n}
+        out.update({f"reward/{k}": v / n for k, v in self.term_sums.items()})
+        out.update(
+            episodes=self.episodes,
+            success_rate=self.successes / e,
+            fall_rate=self.falls / e,
+            blowups=self.blowups,
+            ep_len_mean=self.ep_len_sum / e,
+            ep_return_mean=self.ep_return_sum / e,
+        )
+        return out
+
+
 class BatchedJumpEnv(VecEnv):
     """SB3 ``VecEnv`` of N phase episodes on one MjModel / N MjData, with auto-reset.
 
@@ -165,6 +215,8 @@ class BatchedJumpEnv(VecEnv):
         self._actions: np.ndarray | None = None
         self.episodes_done = 0
         self.blowups = 0
+        self.stats = RolloutStats()
+        self._ep_return = np.zeros(n)
 
     @property
     def model(self):
@@ -193,9 +245,14 @@ class BatchedJumpEnv(VecEnv):
         ]
         done = r["terminated"] | r["truncated"]
         obs = r["state"]
+        self._ep_return += r["reward"]
+        self.stats.add_step(r)
         idx = np.flatnonzero(done)
         if idx.size:
             terminal = obs[idx].astype(np.float32)
+            apex = ballistic_apex(obs[idx])
+            tilt = np.rad2deg(self.core.max_tilt[idx])
+            self.stats.add_episodes(r, idx, self.core.steps[idx], self._ep_return[idx])
             for j, i in enumerate(idx):
                 info = infos[i]
                 info["terminal_observation"] = terminal[j]
@@ -204,6 +261,10 @@ class BatchedJumpEnv(VecEnv):
                 info["fall"] = bool(r["fall"][i])
                 info["sim_blowup"] = bool(r["blowup"][i])
                 info["episode_steps"] = int(self.core.steps[i])
+                info["episode_return"] = float(self._ep_return[i])
+                info["apex_m"] = float(apex[j])
+                info["max_tilt_deg"] = float(tilt[j])
+            self._ep_return[idx] = 0.0
             obs[idx] = self.core.reset(idx)
             self.episodes_done += idx.size
             self.blowups += int(r["blowup"].sum())

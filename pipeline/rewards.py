@@ -2,13 +2,15 @@
 
 R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kernel:
 
-* ``r_v = exp(-w_v (vx^2 + vy^2))`` -- horizontal base velocity;
+* ``r_v = exp(-w_v (vx^2 + vy^2 [+ vz^2]))`` -- horizontal base velocity; with ``velocity_z`` the
+  vertical velocity joins (extension, landing: settle without bouncing);
 * ``r_h = exp(-w_h (|P_dh - P_h|^2 + |R_dh - R_h|^2 + |F_dh - F_h|^2))`` -- top height, body length
   (|top - foot|) and foot height against the phase targets. Extensions: with
   ``ballistic_height`` the top height is scored on the ballistic apex ``h + max(vz, 0)^2 / 2g``
   (rewards takeoff speed towards the target apex); a target set to ``null`` drops its component;
-* ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 [+ roll^2 + pitch^2]))`` -- posture; roll and pitch
-  join when ``posture_roll_pitch`` (the paper's text: keep the upper body upright);
+* ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 + k_rp (roll^2 + pitch^2)))`` -- posture; roll and
+  pitch join with weight ``k_rp = posture_roll_pitch`` (extension; the paper's text: keep the upper
+  body upright; 0 gives the paper's joint-only sum);
 * ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot;
 * ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness.
 """
@@ -55,7 +57,7 @@ def reward_terms(
         action: (N, 6) actions in [-1, 1]; prev_action the previous step's, (N, 6).
     """
     om, tg = cfg.omega, cfg.targets
-    v = state[:, 1:3]
+    v = state[:, 1:4] if cfg.velocity_z else state[:, 1:3]
     v2 = np.einsum("ij,ij->i", v, v)
     h_err = np.zeros(state.shape[0])
     if tg.top_height is not None:
@@ -69,7 +71,7 @@ def reward_terms(
     dq = np.asarray(tg.joint_angles) - state[:, S.JOINT_POS]
     p_err = np.einsum("ij,ij->i", dq, dq)
     if cfg.posture_roll_pitch:
-        p_err += state[:, S.ROLL] ** 2 + state[:, S.PITCH] ** 2
+        p_err += cfg.posture_roll_pitch * (state[:, S.ROLL] ** 2 + state[:, S.PITCH] ** 2)
     dc = kin.com[:, :2] - kin.foot[:, :2]
     da = action - prev_action
     c_err = np.einsum("ij,ij->i", dc, dc)

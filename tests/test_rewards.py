@@ -41,8 +41,7 @@ def test_terms_by_hand(params):
             -om["p"]
             * (
                 sum((t - q) ** 2 for t, q in zip(tg.joint_angles, s[0, S.JOINT_POS], strict=True))
-                + 0.1**2
-                + 0.2**2
+                + cfg.posture_roll_pitch * (0.1**2 + 0.2**2)
             )
         ),
         "c": np.exp(-om["c"] * (0.1**2 + 0.2**2)),

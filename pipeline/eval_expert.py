@@ -1,0 +1,107 @@
+"""Judge one phase expert on its own phase's initial-state distribution (``jump eval-expert``).
+
+Runs ``episodes`` envs in one batch, each for exactly one episode (an env that finishes is left
+out of the figures afterwards), with the expert acting deterministically. Figures:
+
+* all phases: ``success_rate`` (the phase's success rule, :mod:`pipeline.phases`), ``fall_rate``,
+  ``blowups``, ``episode_steps_mean``;
+* push-off: ``takeoff_rate``, ``apex_m_mean`` / ``apex_m_std`` (ballistic apex of the top at takeoff,
+  h + vz^2/2g, over the episodes that took off), ``apex_within_5pct_rate``, ``takeoff_tilt_deg_max``;
+* flight: ``max_abs_roll_deg`` / ``max_abs_pitch_deg`` (largest over the flight, mean and max over
+  episodes), ``touchdown_rate`` (foot first, no fall);
+* landing: ``settled_rate`` (= success), ``final_speed_mean``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipeline import state as S
+from pipeline.config import Params, check_phase
+from pipeline.env import BatchedJumpEnv
+from pipeline.errors import JumpError
+from pipeline.experts import load_expert
+from pipeline.rewards import ballistic_apex
+
+
+def evaluate_expert(
+    phase: str,
+    model: str | Path,
+    params: Params,
+    *,
+    episodes: int = 100,
+    seed: int = 0,
+) -> dict[str, Any]:
+    check_phase(phase)
+    if episodes <= 0:
+        raise JumpError(f"--episodes must be > 0, got {episodes}")
+    expert = load_expert(model)
+    env = BatchedJumpEnv(phase, num_envs=episodes, params=params, seed=seed)
+    obs = env.reset()
+    n = episodes
+    active = np.ones(n, bool)
+    max_roll = np.abs(obs[:, S.ROLL]).astype(float)
+    max_pitch = np.abs(obs[:, S.PITCH]).astype(float)
+    final = np.zeros((n, S.STATE_DIM))
+    rec: dict[str, np.ndarray] = {k: np.zeros(n, bool) for k in ("success", "fall", "blowup", "truncated")}
+    steps = np.zeros(n, int)
+    ret = np.zeros(n)
+    while active.any():
+        obs, rew, done, infos = env.step(expert.act(obs))
+        ret[active] += rew[active]
+        live = active & ~done
+        max_roll[live] = np.maximum(max_roll[live], np.abs(obs[live, S.ROLL]))
+        max_pitch[live] = np.maximum(max_pitch[live], np.abs(obs[live, S.PITCH]))
+        for i in np.flatnonzero(active & done):
+            info = infos[i]
+            term = info["terminal_observation"]
+            final[i] = term
+            max_roll[i] = max(max_roll[i], abs(term[S.ROLL]))
+            max_pitch[i] = max(max_pitch[i], abs(term[S.PITCH]))
+            rec["success"][i] = info["is_success"]
+            rec["fall"][i] = info["fall"]
+            rec["blowup"][i] = info["sim_blowup"]
+            rec["truncated"][i] = info["TimeLimit.truncated"]
+            steps[i] = info["episode_steps"]
+        active &= ~done
+    out: dict[str, Any] = {
+        "phase": phase,
+        "model": str(model),
+        "episodes": n,
+        "seed": seed,
+        "success_rate": float(rec["success"].mean()),
+        "fall_rate": float(rec["fall"].mean()),
+        "blowups": int(rec["blowup"].sum()),
+        "episode_steps_mean": float(steps.mean()),
+        "return_mean": float(ret.mean()),
+    }
+    if phase == "pushoff":
+        took_off = ~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]
+        apex = ballistic_apex(final)[took_off]
+        target = params.phase("pushoff").targets.top_height
+        tilt = np.rad2deg(np.maximum(np.abs(final[:, S.ROLL]), np.abs(final[:, S.PITCH])))[took_off]
+        out.update(
+            takeoff_rate=float(took_off.mean()),
+            apex_target_m=target,
+            apex_m_mean=float(apex.mean()) if apex.size else float("nan"),
+            apex_m_std=float(apex.std()) if apex.size else float("nan"),
+            apex_within_5pct_rate=float((np.abs(apex - target) <= 0.05 * target).sum() / n),
+            takeoff_vz_mean=float(final[took_off, 3].mean()) if apex.size else float("nan"),
+            takeoff_tilt_deg_max=float(tilt.max()) if tilt.size else float("nan"),
+        )
+    elif phase == "flight":
+        roll, pitch = np.rad2deg(max_roll), np.rad2deg(max_pitch)
+        out.update(
+            max_abs_roll_deg=float(roll.max()),
+            max_abs_pitch_deg=float(pitch.max()),
+            max_abs_roll_deg_mean=float(roll.mean()),
+            max_abs_pitch_deg_mean=float(pitch.mean()),
+            touchdown_rate=float((~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]).mean()),
+        )
+    else:
+        speed = np.linalg.norm(final[:, S.LIN_VEL], axis=1)
+        out.update(settled_rate=out["success_rate"], final_speed_mean=float(speed.mean()))
+    return out

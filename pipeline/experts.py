@@ -1,0 +1,345 @@
+"""Phase experts: PPO training on the batched env (with checkpoints and resume), and the one
+loader that returns a ready-to-act expert (observation normalisation applied).
+
+An expert folder holds::
+
+    model.zip         SB3 PPO
+    vecnormalize.pkl  observation statistics (when params train.ppo.norm_obs)
+    meta.json         phase, timesteps, wall time, params hash, seed
+    curve.csv         one row per PPO update (see :class:`CurveLogger`)
+    checkpoint/       the latest resume point (same files), while training
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import shutil
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+from pipeline.config import Params, check_phase
+from pipeline.env import BatchedJumpEnv
+from pipeline.errors import JumpError
+
+CURVE_FIELDS = (
+    "update",
+    "timesteps",
+    "wall_s",
+    "sps",
+    "reward_mean",
+    "reward_norm",
+    "reward/v",
+    "reward/h",
+    "reward/p",
+    "reward/c",
+    "reward/a",
+    "ep_return_mean",
+    "ep_len_mean",
+    "success_rate",
+    "fall_rate",
+    "episodes",
+    "blowups",
+)
+
+
+def params_hash(params: Params, phase: str) -> str:
+    """Short hash of everything that defines an expert: env, its phase, PPO settings."""
+    blob = json.dumps(
+        {"env": asdict(params.env), "phase": asdict(params.phase(phase)), "ppo": asdict(params.train.ppo)},
+        sort_keys=True,
+        default=str,
+    )
+    return hashlib.sha256(blob.encode()).hexdigest()[:12]
+
+
+def _atomic_dir_write(dst: Path, write: Any) -> None:
+    """Write a folder via ``write(tmp_dir)`` and move it into place only when complete."""
+    tmp = dst.with_name(dst.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    write(tmp)
+    old = dst.with_name(dst.name + ".old")
+    shutil.rmtree(old, ignore_errors=True)
+    if dst.exists():
+        dst.rename(old)
+    tmp.rename(dst)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+class CurveLogger(BaseCallback):
+    """Per PPO update: the rollout's mean step reward, each reward term, episode stats, SPS, to a CSV
+    (``reward_norm`` = reward_mean / max so far, as the paper's Fig. 6), plus SB3's own logger; and
+    a checkpoint every ``checkpoint_every`` updates."""
+
+    def __init__(
+        self,
+        *,
+        out_dir: Path,
+        rows: list[dict[str, Any]],
+        wall_offset: float,
+        checkpoint_every: int,
+        meta: dict[str, Any],
+        progress: Any = None,
+    ) -> None:
+        super().__init__()
+        self.out_dir = out_dir
+        self.rows = rows
+        self.wall_offset = wall_offset
+        self.checkpoint_every = checkpoint_every
+        self.meta = meta
+        self.progress = progress
+        self._t0 = time.perf_counter()
+        self._t_last = self._t0
+        self._steps_last = 0
+
+    def _on_training_start(self) -> None:
+        self._steps_last = self.num_timesteps
+        self.training_env.unwrapped.stats.clear()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def wall(self) -> float:
+        return self.wall_offset + time.perf_counter() - self._t0
+
+    def _on_rollout_end(self) -> None:
+        base: BatchedJumpEnv = self.training_env.unwrapped
+        s = base.stats.summary()
+        base.stats.clear()
+        now = time.perf_counter()
+        sps = (self.num_timesteps - self._steps_last) / max(now - self._t_last, 1e-9)
+        self._t_last, self._steps_last = now, self.num_timesteps
+        row = {
+            "update": len(self.rows) + 1,
+            "timesteps": self.num_timesteps,
+            "wall_s": round(self.wall(), 2),
+            "sps": round(sps, 1),
+            **{k: s[k] for k in CURVE_FIELDS if k in s},
+        }
+        self.rows.append(row)
+        best = max(r["reward_mean"] for r in self.rows) or 1.0
+        for r in self.rows:
+            r["reward_norm"] = r["reward_mean"] / best
+        for k in (
+            "reward_mean",
+            "success_rate",
+            "ep_len_mean",
+            "fall_rate",
+            *(f"reward/{t}" for t in "vhpca"),
+        ):
+            self.logger.record(f"jump/{k}", s[k])
+        self.logger.record("jump/sps", sps)
+        if self.progress is not None:
+            self.progress(self.num_timesteps, row)
+        if row["update"] % self.checkpoint_every == 0:
+            self.save_checkpoint()
+
+    def save_checkpoint(self) -> None:
+        meta = {**self.meta, "timesteps": self.num_timesteps, "wall_s": self.wall()}
+        _atomic_dir_write(
+            self.out_dir / "checkpoint", lambda d: save_expert_files(d, self.model, meta, self.rows)
+        )
+
+
+def save_expert_files(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]]) -> None:
+    model.save(d / "model.zip")
+    venv = model.get_env()
+    if isinstance(venv, VecNormalize):
+        venv.save(str(d / "vecnormalize.pkl"))
+    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    write_curve(d / "curve.csv", rows)
+
+
+def write_curve(path: Path, rows: list[dict[str, Any]]) -> None:
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=CURVE_FIELDS, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def read_curve(path: Path) -> list[dict[str, Any]]:
+    if not path.exists():
+        return []
+    with path.open() as f:
+        return [
+            {
+                k: float(v) if k not in ("update", "timesteps", "episodes", "blowups") else int(float(v))
+                for k, v in r.items()
+            }
+            for r in csv.DictReader(f)
+        ]
+
+
+def stale_checkpoint(out_dir: Path, params: Params, phase: str) -> bool:
+    """True when ``out_dir/checkpoint`` exists but was made with other params."""
+    meta = out_dir / "checkpoint" / "meta.json"
+    if not meta.exists():
+        return False
+    return json.loads(meta.read_text()).get("params_hash") != params_hash(params, phase)
+
+
+def make_train_env(params: Params, phase: str, seed: int, num_envs: int | None = None) -> VecMonitor:
+    venv = VecMonitor(BatchedJumpEnv(phase, num_envs=num_envs, params=params, seed=seed))
+    ppo = params.train.ppo
+    if ppo.norm_obs or ppo.norm_reward:
+        venv = VecNormalize(
+            venv, norm_obs=ppo.norm_obs, norm_reward=ppo.norm_reward, gamma=ppo.gamma, clip_obs=10.0
+        )
+    return venv
+
+
+def train_expert(
+    phase: str,
+    params: Params,
+    out_dir: Path,
+    *,
+    total_timesteps: int,
+    seed: int = 0,
+    resume: bool = False,
+    num_envs: int | None = None,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """Train (or resume) the PPO expert of ``phase``; writes the expert folder ``out_dir``.
+
+    With ``resume``, training continues from ``out_dir/checkpoint`` when it exists: the timestep
+    counter, curve and normalisation statistics carry on. Returns the meta dict.
+    """
+    check_phase(phase)
+    if total_timesteps <= 0:
+        raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
+    torch.set_num_threads(1)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt = out_dir / "checkpoint"
+    ppo = params.train.ppo
+    meta = {
+        "phase": phase,
+        "seed": seed,
+        "params_hash": params_hash(params, phase),
+        "total_timesteps": total_timesteps,
+        "sb3_algo": "PPO",
+        "num_envs": num_envs or params.env.num_envs,
+    }
+    venv = make_train_env(params, phase, seed, num_envs)
+    rows: list[dict[str, Any]] = []
+    wall_offset = 0.0
+    if resume and (ckpt / "model.zip").exists():
+        old = json.loads((ckpt / "meta.json").read_text())
+        if old.get("params_hash") != meta["params_hash"]:
+            raise JumpError(f"checkpoint in {ckpt} was made with other params; train without --resume")
+        if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
+            venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
+        model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
+        rows = read_curve(ckpt / "curve.csv")
+        wall_offset = float(old.get("wall_s", 0.0))
+        done = int(old["timesteps"])
+    else:
+        model = PPO(
+            "MlpPolicy",
+            venv,
+            n_steps=ppo.n_steps,
+            batch_size=ppo.batch_size,
+            n_epochs=ppo.n_epochs,
+            learning_rate=ppo.learning_rate,
+            gamma=ppo.gamma,
+            gae_lambda=ppo.gae_lambda,
+            clip_range=ppo.clip_range,
+            ent_coef=ppo.ent_coef,
+            vf_coef=ppo.vf_coef,
+            max_grad_norm=ppo.max_grad_norm,
+            policy_kwargs={"net_arch": list(ppo.net_arch), "log_std_init": ppo.log_std_init},
+            seed=seed,
+            device="cpu",
+            verbose=0,
+        )
+        done = 0
+    from stable_baselines3.common.logger import configure
+
+    model.set_logger(configure(str(out_dir / "sb3_log"), ["csv"]))
+    cb = CurveLogger(
+        out_dir=out_dir,
+        rows=rows,
+        wall_offset=wall_offset,
+        checkpoint_every=params.train.checkpoint_every,
+        meta=meta,
+        progress=progress,
+    )
+    remaining = total_timesteps - done
+    if remaining > 0:
+        model.learn(remaining, callback=cb, reset_num_timesteps=not resume or done == 0)
+    meta = {**meta, "timesteps": int(model.num_timesteps), "wall_s": round(cb.wall(), 2)}
+
+    def write(d: Path) -> None:
+        save_expert_files(d, model, meta, rows)
+
+    # the finished expert: files replaced atomically, the checkpoint dropped
+    for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
+        (out_dir / name).unlink(missing_ok=True)
+    tmp = out_dir / "final.tmp"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    write(tmp)
+    for f in tmp.iterdir():
+        f.replace(out_dir / f.name)
+    tmp.rmdir()
+    shutil.rmtree(ckpt, ignore_errors=True)
+    return meta
+
+
+class Expert:
+    """A trained phase expert, ready to act on raw 22-d states.
+
+    ``act(states)`` maps (N, 22) states to (N, 6) actions in [-1, 1], applying the saved
+    observation normalisation; deterministic (the policy mean).
+    """
+
+    def __init__(self, model: PPO, obs_rms: Any | None, clip_obs: float, eps: float, meta: dict) -> None:
+        self.model = model
+        self.obs_rms = obs_rms
+        self.clip_obs = clip_obs
+        self.eps = eps
+        self.meta = meta
+        self.phase = meta.get("phase")
+
+    def normalize(self, states: np.ndarray) -> np.ndarray:
+        x = np.asarray(states, dtype=np.float32)
+        if self.obs_rms is None:
+            return x
+        z = (x - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.eps)
+        return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+    def act(self, states: np.ndarray) -> np.ndarray:
+        x = self.normalize(np.atleast_2d(states))
+        with torch.no_grad():
+            a = self.model.policy._predict(torch.as_tensor(x), deterministic=True).numpy()
+        return np.clip(a, -1.0, 1.0)
+
+
+def load_expert(path: str | Path) -> Expert:
+    """Load an expert folder (or its ``model.zip``) written by :func:`train_expert`."""
+    import pickle
+
+    p = Path(path)
+    d = p.parent if p.suffix == ".zip" else p
+    if not (d / "model.zip").exists():
+        raise JumpError(f"no expert at {d} (model.zip missing)")
+    torch.set_num_threads(1)
+    model = PPO.load(d / "model.zip", device="cpu")
+    obs_rms, clip_obs, eps = None, 10.0, 1e-8
+    if (d / "vecnormalize.pkl").exists():
+        with (d / "vecnormalize.pkl").open("rb") as f:
+            vn = pickle.load(f)
+        if vn.norm_obs:
+            obs_rms, clip_obs, eps = vn.obs_rms, vn.clip_obs, vn.epsilon
+    meta = json.loads((d / "meta.json").read_text()) if (d / "meta.json").exists() else {}
+    return Expert(model, obs_rms, clip_obs, eps, meta)

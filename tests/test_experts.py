@@ -1,0 +1,127 @@
+"""Phase experts: the real training command end to end on a tiny budget (CleanRL style), resume
+after a kill, the loader, determinism."""
+
+import csv
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipeline.experts import load_expert
+from tests.conftest import ROOT
+
+JUMP = str(Path(sys.executable).with_name("jump"))
+
+
+def jump(*args, check=True):
+    return subprocess.run([JUMP, *args], cwd=ROOT, capture_output=True, text=True, check=check)
+
+
+def curve(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.fixture(scope="module")
+def smoke_expert(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp") / "flight"
+    jump("train-expert", "flight", "--profile", "smoke", "--out", str(out), "--seed", "3")
+    return out
+
+
+def test_train_smoke_writes_an_expert(smoke_expert):
+    for f in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
+        assert (smoke_expert / f).exists(), f
+    assert not (smoke_expert / "checkpoint").exists()
+    meta = json.loads((smoke_expert / "meta.json").read_text())
+    assert meta["phase"] == "flight" and meta["timesteps"] >= 12800 and len(meta["params_hash"]) == 12
+    rows = curve(smoke_expert / "curve.csv")
+    assert len(rows) == 2  # 12800 steps = 2 updates of 100 envs x 64 steps
+    assert max(float(r["reward_norm"]) for r in rows) == pytest.approx(1.0)
+    for k in ("reward/v", "reward/h", "reward/p", "reward/c", "reward/a", "success_rate", "ep_len_mean"):
+        assert 0.0 <= float(rows[-1][k]) <= max(1.0, float(rows[-1][k]))
+
+
+def test_eval_expert_command(smoke_expert, tmp_path):
+    out = tmp_path / "e.json"
+    jump("eval-expert", "flight", "--model", str(smoke_expert), "--episodes", "12", "--out", str(out))
+    res = json.loads(out.read_text())
+    assert res["episodes"] == 12 and 0.0 <= res["success_rate"] <= 1.0
+    for k in ("max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate"):
+        assert k in res
+
+
+def test_eval_bad_input(tmp_path):
+    r = jump("eval-expert", "flight", "--model", str(tmp_path / "none"), check=False)
+    assert r.returncode == 2 and "not found" in r.stderr
+    r = jump("train-expert", "hop", check=False)
+    assert r.returncode == 2 and "unknown phase" in r.stderr
+
+
+def test_loader_applies_saved_normalisation(smoke_expert):
+    import pickle
+
+    ex = load_expert(smoke_expert)
+    with open(smoke_expert / "vecnormalize.pkl", "rb") as f:
+        vn = pickle.load(f)
+    states = np.random.default_rng(0).normal(size=(7, 22)).astype(np.float32)
+    expected, _ = ex.model.predict(vn.normalize_obs(states), deterministic=True)
+    np.testing.assert_allclose(ex.act(states), np.clip(expected, -1, 1), atol=1e-6)
+    assert ex.act(states).shape == (7, 6)
+
+
+def test_same_seed_same_expert(smoke_expert, tmp_path):
+    again = tmp_path / "flight"
+    jump("train-expert", "flight", "--profile", "smoke", "--out", str(again), "--seed", "3")
+    states = np.random.default_rng(1).normal(size=(16, 22)).astype(np.float32)
+    np.testing.assert_array_equal(load_expert(smoke_expert).act(states), load_expert(again).act(states))
+
+
+def test_resume_after_kill_continues_the_step_counter(tmp_path):
+    out = tmp_path / "landing"
+    args = [
+        JUMP,
+        "train-expert",
+        "landing",
+        "--timesteps",
+        "96000",
+        "--checkpoint-every",
+        "1",
+        "--out",
+        str(out),
+    ]
+    proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    meta = out / "checkpoint" / "meta.json"
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        if meta.exists() and json.loads(meta.read_text())["timesteps"] >= 12800:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed_at = json.loads(meta.read_text())["timesteps"]
+    assert 0 < killed_at < 96000
+    before = curve(out / "checkpoint" / "curve.csv")
+    jump(
+        "train-expert",
+        "landing",
+        "--timesteps",
+        "96000",
+        "--checkpoint-every",
+        "1",
+        "--out",
+        str(out),
+        "--resume",
+    )
+    final = json.loads((out / "meta.json").read_text())
+    assert final["timesteps"] == 96000
+    rows = curve(out / "curve.csv")
+    assert [r["update"] for r in rows[: len(before)]] == [r["update"] for r in before]
+    assert [int(r["update"]) for r in rows] == list(range(1, len(rows) + 1))
+    steps = [int(r["timesteps"]) for r in rows]
+    assert steps == sorted(steps) and steps[-1] == 96000 and len(rows) == 15
