@@ -13,33 +13,88 @@ stages:
       - reports/bench_env.json:
           cache: false
 
-  train:
-    foreach: [pushoff, flight, landing]
-    do:
-      cmd: python -m stages.train_expert ${item}
-      deps:
-        - stages/train_expert.py
-        - pipeline/experts.py
-        - pipeline/env.py
-        - pipeline/sim.py
-        - pipeline/phases.py
-        - pipeline/rewards.py
-        - pipeline/state.py
-        - pipeline/assets/onelegjump.xml
-      params:
-        - seed
-        - profile
-        - env
-        - phases.${item}
-        - phases.success
-        - train
-      outs:
-        - models/experts/${item}
-      plots:
-        - reports/curves/${item}.csv:
-            cache: false
-            x: timesteps
-            y: reward_norm
+  train_pushoff:
+    cmd: python -m stages.train_expert pushoff
+    deps:
+      - stages/train_expert.py
+      - pipeline/experts.py
+      - pipeline/env.py
+      - pipeline/sim.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
+    params:
+      - seed
+      - profile
+      - env
+      - phases.pushoff
+      - phases.success
+      - train
+    outs:
+      - models/experts/pushoff
+    plots:
+      - reports/curves/pushoff.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+
+  train_flight:
+    cmd: python -m stages.train_expert flight
+    deps:
+      - stages/train_expert.py
+      - pipeline/experts.py
+      - pipeline/env.py
+      - pipeline/sim.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
+      - models/experts/pushoff
+    params:
+      - seed
+      - profile
+      - env
+      - phases.flight
+      - phases.success
+      - train
+      - phases.pushoff
+    outs:
+      - models/experts/flight
+    plots:
+      - reports/curves/flight.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+
+  train_landing:
+    cmd: python -m stages.train_expert landing
+    deps:
+      - stages/train_expert.py
+      - pipeline/experts.py
+      - pipeline/env.py
+      - pipeline/sim.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
+      - models/experts/flight
+    params:
+      - seed
+      - profile
+      - env
+      - phases.landing
+      - phases.success
+      - train
+      - phases.flight
+      - transitions.landing_prep_height
+    outs:
+      - models/experts/landing
+    plots:
+      - reports/curves/landing.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
 
   eval_experts:
     cmd: python -m stages.eval_experts
@@ -54,4 +109,44 @@ stages:
       - phases
     metrics:
       - reports/experts.json:
+          cache: false
+
+  harvest:
+    cmd: python -m stages.harvest
+    deps:
+      - stages/harvest.py
+      - pipeline/harvest.py
+      - pipeline/composed.py
+      - pipeline/transitions.py
+      - pipeline/datasets.py
+      - pipeline/keys.py
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - seed
+      - env
+      - phases
+      - transitions
+    outs:
+      - data/transitions
+
+  evaluate:
+    cmd: python -m stages.evaluate
+    deps:
+      - stages/evaluate.py
+      - pipeline/evaluate.py
+      - pipeline/composed.py
+      - pipeline/transitions.py
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - seed
+      - env
+      - phases
+      - transitions
+      - disturbance
+    metrics:
+      - reports/metrics.json:
           cache: false

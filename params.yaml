@@ -26,18 +26,21 @@ phases:
       foot_height: 0.0      # F_dh
       joint_angles: [0.0, 0.0, 0.0, 0.0, 0.0, -0.3]
     ballistic_height: true
-    takeoff_bonus: true     # at takeoff, add (max_steps - t) * step reward (extension, see docs)
-    posture_roll_pitch: 10.0  # k_rp: weight of roll^2 + pitch^2 in r_p
+    end_bonus: true         # at takeoff, add (max_steps - t) * step reward (extension, see docs)
+    posture_roll_pitch: 50.0  # k_rp: weight of roll^2 + pitch^2 in r_p
     velocity_z: false
-    omega: {v: 2.0, h: 3.0, p: 0.5, c: 10.0, a: 0.5}
-    weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1}
+    calm_joint_vel: 0.002   # k_dq of r_w (extension)
+    omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.05}
+    weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2}
     init:
       squat: [0.15, 0.6]    # phi of the squat q = (0, 0, phi, 0, 2 phi, phi)
+      joint_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # added to the squat pose
       joint_noise: 0.05
       base_angle_noise: 0.03
       base_lin_vel_noise: 0.05
       base_ang_vel_noise: 0.1
       joint_vel_noise: 0.1
+      joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]
   flight:
@@ -48,20 +51,24 @@ phases:
       foot_height: null
       joint_angles: [0.0, 0.0, 0.15, 0.0, 0.3, 0.15]
     ballistic_height: true
-    takeoff_bonus: false
+    end_bonus: true         # at a foot-first touchdown (extension)
     posture_roll_pitch: 30.0
     velocity_z: false
-    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5}
-    weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1}
-    init:
-      squat: [0.0, 0.15]
-      joint_noise: 0.1
-      base_angle_noise: 0.03
-      base_lin_vel_noise: 0.3
-      base_ang_vel_noise: 0.1
+    calm_joint_vel: 0.002
+    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
+    weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1, w: 0.1}
+    init:                   # the released push-off expert's takeoffs, plus noise
+      from_expert: models/experts/pushoff
+      squat: [0.0, 0.0]
+      joint_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+      joint_noise: 0.03
+      base_angle_noise: 0.01
+      base_lin_vel_noise: 0.05
+      base_ang_vel_noise: 0.05
       joint_vel_noise: 0.5
-      vz: [3.3, 4.0]        # m/s upward at takeoff
-      foot_clearance: [0.01, 0.05]
+      joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+      vz: [0.0, 0.0]
+      foot_clearance: [0.0, 0.0]
   landing:
     max_steps: 100          # 1.0 s
     targets:
@@ -70,23 +77,27 @@ phases:
       foot_height: 0.0
       joint_angles: [0.0, 0.0, 0.25, 0.0, 0.5, 0.25]
     ballistic_height: false
-    takeoff_bonus: false
+    end_bonus: false
     posture_roll_pitch: 30.0
     velocity_z: true      # r_v includes vz (extension)
-    omega: {v: 3.0, h: 5.0, p: 1.0, c: 30.0, a: 0.5}
-    weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1}
+    calm_joint_vel: 0.002
+    omega: {v: 3.0, h: 5.0, p: 1.0, c: 30.0, a: 0.5, w: 0.05}
+    weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1, w: 0.1}
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
       max_tilt_deg: 10.0
-    init:
-      squat: [0.05, 0.3]
-      joint_noise: 0.1
-      base_angle_noise: 0.05
-      base_lin_vel_noise: 0.3
-      base_ang_vel_noise: 0.15
+    init:                   # the released flight expert's states at the 2 -> 3 switch, plus noise
+      from_expert: models/experts/flight
+      squat: [0.0, 0.0]
+      joint_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+      joint_noise: 0.03
+      base_angle_noise: 0.01
+      base_lin_vel_noise: 0.05
+      base_ang_vel_noise: 0.05
       joint_vel_noise: 0.5
-      vz: [-4.0, -3.0]      # m/s downward at touchdown
-      foot_clearance: [0.0, 0.05]
+      joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+      vz: [0.0, 0.0]
+      foot_clearance: [0.0, 0.0]
   # success of each phase episode (used in infos and eval): upright at its end
   success:
     pushoff_max_tilt_deg: 10.0
@@ -119,3 +130,20 @@ train:
   timesteps:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}
     full: {pushoff: 3000000, flight: 4000000, landing: 8000000}
+
+# Transition manager (paper Eq. 6, read as guards; see pipeline/transitions.py) and windows.
+transitions:
+  takeoff_foot_clearance: 0.015  # 1->2: lowest foot corner above this (m) ...
+  takeoff_min_vz: 0.0            # ... while the base moves up (m/s)
+  landing_prep_height: 1.9       # 2->3: descending with the top below this (m)
+  settle_speed: 0.3              # 3->1: |base velocity| below this (m/s) ...
+  settle_min_time: 0.5           # ... at least this long after the 2->3 switch (s) ...
+  settle_max_height: 1.78        # ... with the top no higher than this (crouched, ready to push)
+  windows: {t31: 0.2, t12: 0.5, t23: 1.0}  # s after each switch (paper: 0.2, 0.5, 1.0)
+
+# The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
+# per joint / per base angle, velocity along a uniformly random horizontal direction.
+disturbance:
+  joint_angle_deg: [3.82, 1.758]
+  base_angle_deg: [1.37, 2.291]
+  velocity_mps: [0.46, 0.407]

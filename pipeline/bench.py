@@ -207,3 +207,92 @@ def run_env_bench(
         "ratio_vs_fresh_batch_2threads": env_sps * substeps / max(rollout_sps, batch_sps),
         "ratio_vs_dummyvec": env_sps / dv_sps,
     }
+
+
+def ppo_throughput(
+    params: Params,
+    *,
+    phase: str = "pushoff",
+    updates: int = 4,
+    seed: int = 0,
+    batch_size: int | None = None,
+    n_epochs: int | None = None,
+    net_arch: tuple[int, ...] | None = None,
+) -> dict:
+    """End-to-end SB3 PPO env steps/s on the batched env (rollouts + gradient updates), and the
+    share of wall time spent in updates. Overrides give the reference configuration."""
+    import dataclasses
+
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    torch.set_num_threads(1)
+    ppo = params.train.ppo
+    over = {}
+    if batch_size:
+        over["batch_size"] = batch_size
+    if n_epochs:
+        over["n_epochs"] = n_epochs
+    if net_arch:
+        over["net_arch"] = net_arch
+    ppo = dataclasses.replace(ppo, **over)
+    p = dataclasses.replace(params, train=dataclasses.replace(params.train, ppo=ppo))
+    from pipeline.experts import make_train_env
+
+    venv = make_train_env(p, phase, seed)
+
+    class Split(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.rollout_s = 0.0
+            self._t = 0.0
+
+        def _on_rollout_start(self) -> None:
+            self._t = time.perf_counter()
+
+        def _on_rollout_end(self) -> None:
+            self.rollout_s += time.perf_counter() - self._t
+
+        def _on_step(self) -> bool:
+            return True
+
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=ppo.n_steps,
+        batch_size=ppo.batch_size,
+        n_epochs=ppo.n_epochs,
+        learning_rate=ppo.learning_rate,
+        policy_kwargs={"net_arch": list(ppo.net_arch), "log_std_init": ppo.log_std_init},
+        seed=seed,
+        device="cpu",
+    )
+    cb = Split()
+    steps = updates * ppo.n_steps * venv.num_envs
+    wall = _timed(lambda: model.learn(steps, callback=cb))
+    return {
+        "env_steps_per_s": steps / wall,
+        "update_time_share": 1.0 - cb.rollout_s / wall,
+        "batch_size": ppo.batch_size,
+        "n_epochs": ppo.n_epochs,
+        "net_arch": list(ppo.net_arch),
+        "timesteps": steps,
+    }
+
+
+def run_ppo_bench(params: Params, *, phase: str = "pushoff", updates: int = 4, seed: int = 0) -> dict:
+    """PPO with the project's settings vs SB3's default minibatch 64 / 10 epochs, same run."""
+    ours = ppo_throughput(params, phase=phase, updates=updates, seed=seed)
+    ref = ppo_throughput(
+        params, phase=phase, updates=max(1, updates // 2), seed=seed, batch_size=64, n_epochs=10
+    )
+    return {
+        "phase": phase,
+        "ppo_env_steps_per_s": ours["env_steps_per_s"],
+        "ppo_update_time_share": ours["update_time_share"],
+        "ppo_settings": {k: ours[k] for k in ("batch_size", "n_epochs", "net_arch")},
+        "sb3_default_minibatch_env_steps_per_s": ref["env_steps_per_s"],
+        "sb3_default_minibatch_update_time_share": ref["update_time_share"],
+        "ratio_vs_sb3_default_minibatch": ours["env_steps_per_s"] / ref["env_steps_per_s"],
+    }

@@ -17,10 +17,12 @@ from typing import Any
 import yaml
 
 from pipeline.errors import ConfigError
+from pipeline.transitions import TransitionConfig
 
 PHASES: tuple[str, ...] = ("pushoff", "flight", "landing")
 PHASE_IDS: dict[str, int] = {"pushoff": 1, "flight": 2, "landing": 3}
-REWARD_TERMS: tuple[str, ...] = ("v", "h", "p", "c", "a")
+REWARD_TERMS: tuple[str, ...] = ("v", "h", "p", "c", "a", "w")
+WINDOW_KEYS: tuple[str, ...] = ("t31", "t12", "t23")
 DEFAULT_PARAMS = Path("params.yaml")
 
 
@@ -58,16 +60,26 @@ class Targets:
 
 @dataclass(frozen=True)
 class InitConfig:
-    """Initial-state randomisation of a phase episode (ranges are [low, high])."""
+    """Initial-state randomisation of a phase episode (ranges are [low, high]).
+
+    With ``from_expert`` (the previous phase's expert folder), a start state is one of the states
+    that expert actually hands over in (push-off -> its takeoffs; flight -> its states at the 2 -> 3
+    switch), plus the ``*_noise`` perturbations; ``squat``, the offsets, ``vz`` and
+    ``foot_clearance`` are then unused. This keeps joint speeds, base rates and angular momentum
+    correlated as they really are, which independent per-dimension sampling does not.
+    """
 
     squat: tuple[float, float]
+    joint_offset: tuple[float, ...]
     joint_noise: float
     base_angle_noise: float
     base_lin_vel_noise: float
     base_ang_vel_noise: float
     joint_vel_noise: float
+    joint_vel_offset: tuple[float, ...]
     vz: tuple[float, float]
     foot_clearance: tuple[float, float]
+    from_expert: str | None = None
 
 
 @dataclass(frozen=True)
@@ -81,9 +93,10 @@ class PhaseConfig:
     max_steps: int
     targets: Targets
     ballistic_height: bool
-    takeoff_bonus: bool
+    end_bonus: bool
     posture_roll_pitch: float
     velocity_z: bool
+    calm_joint_vel: float
     omega: dict[str, float]
     weights: dict[str, float]
     init: InitConfig
@@ -152,6 +165,15 @@ class TrainConfig:
 
 
 @dataclass(frozen=True)
+class DisturbanceConfig:
+    """Table 2: (mean, std) of each initial-state error magnitude."""
+
+    joint_angle_deg: tuple[float, float]
+    base_angle_deg: tuple[float, float]
+    velocity_mps: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class Params:
     seed: int
     profile: str
@@ -159,6 +181,8 @@ class Params:
     phases: PhasesConfig
     bench: BenchConfig
     train: TrainConfig
+    transitions: TransitionConfig
+    disturbance: DisturbanceConfig
     extra: dict[str, Any] = field(default_factory=dict)
 
     def budget(self, phase: str, profile: str | None = None) -> int:
@@ -195,19 +219,21 @@ def _convert(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"params.yaml: {key!r} must be a list, got {value!r}")
         args = typing.get_args(tp)
         n = len(value) if args[-1] is Ellipsis else len(args)
-        if len(value) != n or (key.endswith("joint_angles") and len(value) != 6):
-            want = 6 if key.endswith("joint_angles") else n
+        six = key.endswith(("joint_angles", "joint_offset", "joint_vel_offset"))
+        if len(value) != n or (six and len(value) != 6):
+            want = 6 if six else n
             raise ConfigError(f"params.yaml: {key!r} must have {want} numbers, got {len(value)}")
         return tuple(_convert(args[0], v, f"{key}[{i}]") for i, v in enumerate(value))
     if origin is dict:
         if not isinstance(value, dict):
             raise ConfigError(f"params.yaml: {key!r} must be a mapping, got {value!r}")
-        missing = [t for t in REWARD_TERMS if t not in value]
-        unknown = [k for k in value if k not in REWARD_TERMS]
+        names = WINDOW_KEYS if key.endswith("windows") else REWARD_TERMS
+        missing = [t for t in names if t not in value]
+        unknown = [k for k in value if k not in names]
         if missing or unknown:
             bad = missing[0] if missing else unknown[0]
             what = "missing" if missing else "unknown"
-            raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (terms: {REWARD_TERMS})")
+            raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (keys: {names})")
         return {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
     if tp is bool:
         if not isinstance(value, bool):

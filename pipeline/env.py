@@ -60,6 +60,10 @@ class PhaseCore:
     ) -> None:
         self.params = params or load_params()
         self.task = PhaseTask(phase, self.params)
+        if self.task.cfg.init.from_expert:
+            from pipeline.experts import handover_states
+
+            self.task.bank = handover_states(self.task.cfg.init.from_expert, phase, self.params)
         env = self.params.env
         self.sim = RobotBatch(
             num_envs=num_envs,
@@ -238,10 +242,9 @@ class BatchedJumpEnv(VecEnv):
         r = self.core.step(self._actions)
         self._actions = None
         t = r["terms"]
-        kv, kh, kp, kc, ka = TERM_KEYS
         infos: list[dict[str, Any]] = [
-            {kv: v, kh: h, kp: p, kc: c, ka: a}
-            for v, h, p, c, a in zip(*(t[k].tolist() for k in REWARD_TERMS), strict=True)
+            dict(zip(TERM_KEYS, row, strict=True))
+            for row in zip(*(t[k].tolist() for k in REWARD_TERMS), strict=True)
         ]
         done = r["terminated"] | r["truncated"]
         obs = r["state"]

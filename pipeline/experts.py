@@ -27,7 +27,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from pipeline.config import Params, check_phase
+from pipeline.config import REWARD_TERMS, Params, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
 
@@ -43,6 +43,7 @@ CURVE_FIELDS = (
     "reward/p",
     "reward/c",
     "reward/a",
+    "reward/w",
     "ep_return_mean",
     "ep_len_mean",
     "success_rate",
@@ -135,7 +136,7 @@ class CurveLogger(BaseCallback):
             "success_rate",
             "ep_len_mean",
             "fall_rate",
-            *(f"reward/{t}" for t in "vhpca"),
+            *(f"reward/{t}" for t in REWARD_TERMS),
         ):
             self.logger.record(f"jump/{k}", s[k])
         self.logger.record("jump/sps", sps)
@@ -294,6 +295,47 @@ def train_expert(
     tmp.rmdir()
     shutil.rmtree(ckpt, ignore_errors=True)
     return meta
+
+
+PREVIOUS_PHASE = {"flight": "pushoff", "landing": "flight"}
+_HANDOVER_CACHE: dict[tuple, np.ndarray] = {}
+
+
+def handover_states(
+    expert_dir: str | Path, phase: str, params: Params, *, n: int = 1000, seed: int = 12345
+) -> np.ndarray:
+    """States (m, 22) in which the previous phase's expert hands over to ``phase``: for flight, the
+    push-off expert's successful takeoffs; for landing, the flight expert's states when the 2 -> 3
+    guard fires (descending below ``transitions.landing_prep_height``, no fall). Deterministic for a
+    seed; run on its own start distribution with n envs."""
+    if phase not in PREVIOUS_PHASE:
+        raise JumpError(f"phase {phase!r} has no previous phase to start from")
+    key = (str(Path(expert_dir).resolve()), phase, n, seed, params_hash(params, PREVIOUS_PHASE[phase]))
+    if key in _HANDOVER_CACHE:
+        return _HANDOVER_CACHE[key]
+    from pipeline import state as S
+
+    expert = load_expert(expert_dir)
+    env = BatchedJumpEnv(PREVIOUS_PHASE[phase], num_envs=n, params=params, seed=seed)
+    obs = env.reset()
+    active = np.ones(n, bool)
+    got = np.zeros(n, bool)
+    out = np.zeros((n, S.STATE_DIM))
+    prep_h = params.transitions.landing_prep_height
+    while active.any():
+        obs, _, done, infos = env.step(expert.act(obs))
+        if phase == "landing":
+            m = active & ~done & ~got & (obs[:, S.H] < prep_h) & (obs[:, 3] < 0)
+            out[m], got[m] = obs[m], True
+        for i in np.flatnonzero(active & done):
+            if phase == "flight" and infos[i]["is_success"]:
+                out[i], got[i] = infos[i]["terminal_observation"], True
+        active &= ~done
+    if got.sum() < 10:
+        prev = PREVIOUS_PHASE[phase]
+        raise JumpError(f"the {prev} expert at {expert_dir} hands over in only {got.sum()} of {n} episodes")
+    _HANDOVER_CACHE[key] = out[got]
+    return out[got]
 
 
 class Expert:

@@ -2,10 +2,14 @@
 
 * push-off (1): from a randomised crouch standing on the floor until takeoff (foot clearly off the
   floor while moving up). Success: takeoff with |roll|, |pitch| below ``pushoff_max_tilt_deg``.
-  Extension: at takeoff the step reward is paid for every remaining step of the horizon
-  (``takeoff_bonus``), so delaying takeoff on the ground never pays more than a good takeoff.
 * flight (2): from a takeoff-like state (upward vz, foot just off the floor) until touchdown.
   Success: touches down on the foot, no fall, |roll|, |pitch| stayed below ``flight_max_tilt_deg``.
+
+Extension (``end_bonus``, push-off and flight): these episodes end at an event (takeoff, touchdown)
+and every step reward is positive, so a policy could earn more by delaying the event (standing on
+the ground; tucking the leg in the air until the knee hits the floor). At the event, the step reward
+is paid once more for every remaining step of the horizon, so the return is about ``max_steps x``
+the quality of the event, and delaying never pays.
 * landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
   Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``.
 
@@ -53,12 +57,16 @@ class PhaseTask:
         if self.phase == "landing" and self.cfg.settle is None:
             raise ConfigError("params.yaml: missing key 'phases.landing.settle'")
         self._lo, self._span = self._init_bounds()
+        #: states to start from (n, 22) when ``init.from_expert`` is set; filled by the env
+        self.bank: np.ndarray | None = None
+        self._joint_offset = np.asarray(self.cfg.init.joint_offset)
+        self._joint_vel_offset = np.asarray(self.cfg.init.joint_vel_offset)
 
     def _init_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Low and span of the 24 sampled quantities (see ``sample_initial``)."""
         ini = self.cfg.init
-        lo = np.empty(_DRAWS)
-        hi = np.empty(_DRAWS)
+        lo = np.zeros(_DRAWS)
+        hi = np.ones(_DRAWS)
         sym = [
             (slice(1, 7), ini.joint_noise),
             (slice(7, 10), ini.base_angle_noise),
@@ -72,23 +80,47 @@ class PhaseTask:
             lo[i], hi[i] = a, b
         return lo, hi - lo
 
-    def sample_initial(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample_initial(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """Map uniform draws u (n, 24) in [0, 1) to (qpos (n, 13), qvel (n, 12), clearance (n,)).
 
-        Draws, in order: squat depth phi; 6 joint-angle offsets; roll, pitch, yaw; base linear
+        Joint angles are ``squat_pose(phi) + init.joint_offset + noise``. Draws, in order: squat
+        depth phi; 6 joint-angle noises; roll, pitch, yaw; base linear
         velocity noise (3); vz; base angular velocity (3); joint velocities (6); foot clearance.
         Each is uniform on its range in ``params.phases.<phase>.init`` (noise: symmetric +-).
         """
         x = self._lo + u * self._span
         n = u.shape[0]
+        if self.bank is not None:
+            return self._from_bank(u, x)
         qpos = np.zeros((n, 13))
-        qpos[:, 7:13] = squat_pose(x[:, 0]) + x[:, 1:7]
+        qpos[:, 7:13] = squat_pose(x[:, 0]) + self._joint_offset + x[:, 1:7]
         qpos[:, 3:7] = rpy_to_quat(x[:, 7:10])
         qvel = x[:, 10:22].copy()
         qvel[:, 2] += x[:, 13]
         qvel[:, 3:6] = x[:, 14:17]
-        qvel[:, 6:12] = x[:, 17:23]
+        qvel[:, 6:12] = self._joint_vel_offset + x[:, 17:23]
         return qpos, qvel, x[:, 23]
+
+    def _from_bank(self, u: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, None]:
+        """A bank state (index from u[:, 0]) plus the noise draws, as exact qpos/qvel (base x, y = 0;
+        base z from the top height, so no grounding)."""
+        from pipeline.robot import TOP_OFFSET
+
+        s = self.bank[np.minimum((u[:, 0] * len(self.bank)).astype(int), len(self.bank) - 1)]
+        n = s.shape[0]
+        qpos = np.zeros((n, 13))
+        qvel = np.zeros((n, 12))
+        qpos[:, 3:7] = rpy_to_quat(s[:, S.RPY] + x[:, 7:10])
+        qpos[:, 7:13] = s[:, S.JOINT_POS] + x[:, 1:7]
+        w, qx, qy, _ = (qpos[:, 3 + i] for i in range(4))
+        r2 = np.stack(
+            [2 * (qx * qpos[:, 6] - w * qy), 2 * (qy * qpos[:, 6] + w * qx), 1 - 2 * (qx**2 + qy**2)], 1
+        )
+        qpos[:, 2] = s[:, S.H] - r2 @ TOP_OFFSET
+        qvel[:, 0:3] = s[:, S.LIN_VEL] + x[:, 10:13]
+        qvel[:, 3:6] = s[:, S.ANG_VEL] + x[:, 14:17]
+        qvel[:, 6:12] = s[:, S.JOINT_VEL] + x[:, 17:23]
+        return qpos, qvel, None
 
     def fallen(self, state: np.ndarray, knee_z: np.ndarray) -> np.ndarray:
         f = self.fall_cfg
@@ -123,16 +155,15 @@ class PhaseTask:
         bonus = np.zeros(n)
         succ_cfg = self.params.phases.success
         tilt_now = np.maximum(np.abs(state[:, S.ROLL]), np.abs(state[:, S.PITCH]))
+        event = np.zeros(n, bool)
         if self.phase == "pushoff":
-            takeoff = (foot_min_z > self.contact_eps + 0.01) & (state[:, 3] > 0.0) & ~fall
-            terminated = takeoff | fall
-            success = takeoff & (tilt_now < np.deg2rad(succ_cfg.pushoff_max_tilt_deg))
-            if self.cfg.takeoff_bonus:
-                bonus = np.where(takeoff, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
+            event = (foot_min_z > self.contact_eps + 0.01) & (state[:, 3] > 0.0) & ~fall  # takeoff
+            terminated = event | fall
+            success = event & (tilt_now < np.deg2rad(succ_cfg.pushoff_max_tilt_deg))
         elif self.phase == "flight":
-            touchdown = (foot_min_z < self.contact_eps) & ~fall
-            terminated = touchdown | fall
-            success = touchdown & (max_tilt < np.deg2rad(succ_cfg.flight_max_tilt_deg))
+            event = (foot_min_z < self.contact_eps) & ~fall  # foot-first touchdown
+            terminated = event | fall
+            success = event & (max_tilt < np.deg2rad(succ_cfg.flight_max_tilt_deg))
         else:
             settle = self.cfg.settle
             terminated = fall
@@ -140,6 +171,8 @@ class PhaseTask:
             success = (
                 timeout & ~fall & (speed < settle.max_speed) & (tilt_now < np.deg2rad(settle.max_tilt_deg))
             )
+        if self.cfg.end_bonus:
+            bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
         truncated = timeout & ~terminated
         return PhaseOutcome(terminated, truncated, success, fall, bonus)
 

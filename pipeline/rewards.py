@@ -12,7 +12,11 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
   pitch join with weight ``k_rp = posture_roll_pitch`` (extension; the paper's text: keep the upper
   body upright; 0 gives the paper's joint-only sum);
 * ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot;
-* ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness.
+* ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness;
+* ``r_w = exp(-w_w (|L|^2 + k_dq sum_i dq_i^2))`` -- extension, "calm": the robot's angular momentum
+  about its CoM (MuJoCo ``subtreeangmom``) and joint speeds (``k_dq = calm_joint_vel``). Without it the
+  push-off expert takes off with its joints swinging at 30-50 rad/s and ~5 kg m^2/s of pitch angular
+  momentum, which no flight expert can undo (angular momentum is conserved in the air).
 """
 
 from __future__ import annotations
@@ -28,11 +32,15 @@ from pipeline.robot import GRAVITY
 
 @dataclass(frozen=True)
 class Kinematics:
-    """Positions the rewards need beyond the state, each (N, 3) in the world frame."""
+    """What the rewards need beyond the state, each (N, 3) in the world frame."""
 
     top: np.ndarray
     foot: np.ndarray
     com: np.ndarray
+    angmom: np.ndarray  # angular momentum of the whole robot about its CoM, kg m^2/s
+
+    def select(self, mask: np.ndarray) -> Kinematics:
+        return Kinematics(self.top[mask], self.foot[mask], self.com[mask], self.angmom[mask])
 
 
 def ballistic_apex(state: np.ndarray) -> np.ndarray:
@@ -48,7 +56,7 @@ def reward_terms(
     action: np.ndarray,
     prev_action: np.ndarray,
 ) -> dict[str, np.ndarray]:
-    """The five kernels r_v, r_h, r_p, r_c, r_a for N envs: each (N,) in (0, 1].
+    """The kernels r_v, r_h, r_p, r_c, r_a, r_w for N envs: each (N,) in (0, 1].
 
     Args:
         cfg: the phase's targets and kernel widths (``cfg.omega``).
@@ -76,12 +84,15 @@ def reward_terms(
     da = action - prev_action
     c_err = np.einsum("ij,ij->i", dc, dc)
     a_err = np.einsum("ij,ij->i", da, da)
+    jv = state[:, S.JOINT_VEL]
+    w_err = np.einsum("ij,ij->i", kin.angmom, kin.angmom) + cfg.calm_joint_vel * np.einsum("ij,ij->i", jv, jv)
     return {
         "v": np.exp(-om["v"] * v2),
         "h": np.exp(-om["h"] * h_err),
         "p": np.exp(-om["p"] * p_err),
         "c": np.exp(-om["c"] * c_err),
         "a": np.exp(-om["a"] * a_err),
+        "w": np.exp(-om["w"] * w_err),
     }
 
 

@@ -27,7 +27,7 @@ def test_batched_env_is_an_sb3_vecenv(params, phase):
         obs, rew, done, infos = env.step(rng.uniform(-1, 1, (8, 6)).astype(np.float32))
         assert obs.shape == (8, 22) and rew.shape == (8,) and done.shape == (8,)
         assert np.isfinite(obs).all() and np.isfinite(rew).all()
-        assert all(f"reward/{k}" in infos[0] for k in "vhpca")
+        assert all(f"reward/{k}" in infos[0] for k in "vhpcaw")
         for i in np.flatnonzero(done):
             saw_done = True
             info = infos[i]
@@ -169,6 +169,6 @@ def test_pushoff_takeoff_ends_episode_with_bonus(params):
 
     ret_push, info = episode(push)
     assert not info["fall"] and info["episode_steps"] < 60
-    assert PhaseTask("pushoff", params).cfg.takeoff_bonus
+    assert PhaseTask("pushoff", params).cfg.end_bonus
     ret_hold, _ = episode(hold)
     assert ret_push > ret_hold

@@ -15,10 +15,13 @@ def _known():
     s[0, 1:4] = [0.3, -0.4, 2.0]
     s[0, S.ROLL], s[0, S.PITCH] = 0.1, -0.2
     s[0, S.JOINT_POS] = [0.0, 0.1, 0.2, 0.0, 0.4, 0.1]
+    s[0, S.ANG_VEL] = [0.5, -0.2, 0.0]
+    s[0, S.JOINT_VEL] = [0.0, 3.0, 0.0, 0.0, -1.0, 0.0]
     kin = Kinematics(
         top=np.array([[0.0, 0.0, 1.8]]),
         foot=np.array([[0.1, 0.0, 0.05]]),
         com=np.array([[0.0, 0.2, 1.0]]),
+        angmom=np.array([[0.5, -2.0, 0.0]]),
     )
     a = np.full((1, 6), 0.5)
     a_prev = np.zeros((1, 6))
@@ -46,8 +49,9 @@ def test_terms_by_hand(params):
         ),
         "c": np.exp(-om["c"] * (0.1**2 + 0.2**2)),
         "a": np.exp(-om["a"] * 6 * 0.25),
+        "w": np.exp(-om["w"] * (0.5**2 + 2.0**2 + cfg.calm_joint_vel * (3.0**2 + 1.0**2))),
     }
-    assert set(terms) == {"v", "h", "p", "c", "a"}
+    assert set(terms) == {"v", "h", "p", "c", "a", "w"}
     for k, v in hand.items():
         assert terms[k][0] == pytest.approx(v, rel=1e-12), k
     total = total_reward(cfg, terms)[0]
@@ -81,6 +85,7 @@ def test_perfect_state_scores_one(params):
         top=np.array([[0, 0, cfg.targets.body_length]]),
         foot=np.zeros((1, 3)),
         com=np.array([[0, 0, 1.0]]),
+        angmom=np.zeros((1, 3)),
     )
     terms = reward_terms(cfg, s, kin, np.zeros((1, 6)), np.zeros((1, 6)))
     for k, v in terms.items():

@@ -82,5 +82,6 @@
     <subtreecom name="com" body="torso"/>
     <touch name="foot_touch" site="sole"/>
     <framepos name="top_pos" objtype="site" objname="top"/>
+    <subtreeangmom name="angmom" body="torso"/>
   </sensor>
 </mujoco>

@@ -1,0 +1,260 @@
+"""The composed controller: the three experts, the transition manager and an optional corrector,
+acting in N simulations through jump cycles 1 -> 2 -> 3 -> 1 -> ...
+
+Per control step, for every env: the selected expert pi_n acts (a_select, Eq. 7); inside a transition
+window the outgoing expert acts too (a_out) and a_diff = a_out - a_select (the paper's a^1 - a^2);
+a corrector, when given and only inside windows, adds a_trans; the final action is
+clip(a_select + a_trans, -1, 1). Without a corrector this is hard switching.
+
+The teacher for behaviour cloning (SPEC section 5) is a cross-fade from the outgoing to the incoming
+expert across the window: a_teacher = (1 - alpha) a_out + alpha a_select with alpha = k / K at the
+k-th of K window steps, so the label correction is a_teacher - a_select = (1 - alpha) a_diff: the
+action starts where the old expert was (no jump) and hands over linearly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pipeline import state as S
+from pipeline.config import Params
+from pipeline.errors import JumpError
+from pipeline.phases import PhaseTask
+from pipeline.sim import RobotBatch
+from pipeline.transitions import TRANSITIONS, next_phase, transition_id
+
+#: corrector(o_trans (n, 28), o_robot (n, 28)) -> a_trans (n, 6)
+Corrector = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def sample_disturbance(rng: np.random.Generator, n: int, params: Params) -> tuple[np.ndarray, ...]:
+    """Table 2 initial-state errors for n envs: joint angles (n, 6) rad, base roll/pitch/yaw (n, 3)
+    rad, base linear velocity (n, 3) m/s. Each magnitude is |N(mean, std)|; joint and base angle
+    errors get a random sign each; the velocity error points along a uniformly random horizontal
+    direction."""
+    d = params.disturbance
+
+    def mag(mean_std: tuple[float, float], shape: tuple[int, ...]) -> np.ndarray:
+        return np.abs(rng.normal(mean_std[0], mean_std[1], shape))
+
+    sign = lambda shape: rng.choice([-1.0, 1.0], size=shape)  # noqa: E731
+    dq = np.deg2rad(mag(d.joint_angle_deg, (n, 6))) * sign((n, 6))
+    drpy = np.deg2rad(mag(d.base_angle_deg, (n, 3))) * sign((n, 3))
+    heading = rng.uniform(0, 2 * np.pi, n)
+    v = mag(d.velocity_mps, (n,))
+    dv = np.stack([v * np.cos(heading), v * np.sin(heading), np.zeros(n)], axis=1)
+    return dq, drpy, dv
+
+
+@dataclass
+class StepRecord:
+    """What the controller did in one control step, each (N, ...)."""
+
+    state: np.ndarray  # state the actions were computed from (N, 22)
+    phase: np.ndarray  # active phase (N,)
+    a_select: np.ndarray  # (N, 6)
+    a_out: np.ndarray  # (N, 6), zeros outside windows
+    a_diff: np.ndarray  # (N, 6)
+    a_trans: np.ndarray  # (N, 6) correction applied
+    a_final: np.ndarray  # (N, 6)
+    teacher: np.ndarray  # (N, 6) BC label correction (1 - alpha) a_diff, zeros outside windows
+    in_window: np.ndarray  # (N,) bool
+    window_tid: np.ndarray  # (N,) transition index of the open window, -1 none
+    window_step: np.ndarray  # (N,) 0-based step inside the window
+    s_switch: np.ndarray  # (N, 22)
+    reward: np.ndarray  # (N,) phase reward of the active phase
+    next_state: np.ndarray  # (N, 22)
+    switched: np.ndarray  # (N,) transition index of a switch at the end of this step, -1 none
+    fall: np.ndarray  # (N,) bool
+    blowup: np.ndarray  # (N,) bool
+    top: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (N, 3) top position after the step
+    foot: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (N, 3) foot position after the step
+
+
+class ComposedController:
+    """Experts + manager (+ corrector) in N simulations.
+
+    Args:
+        experts: {1: pushoff, 2: flight, 3: landing} objects with ``act(states (n, 22)) -> (n, 6)``.
+        params: validated params.
+        num_envs: N.
+        corrector: optional callable, active only inside transition windows.
+        seed: seed of the start states (env i: default_rng(seed + i)) and disturbances.
+        disturb: ``"none"`` or ``"table2"``.
+    """
+
+    def __init__(
+        self,
+        experts: dict[int, object],
+        params: Params,
+        *,
+        num_envs: int,
+        corrector: Corrector | None = None,
+        seed: int = 0,
+        disturb: str = "none",
+    ) -> None:
+        if disturb not in ("none", "table2"):
+            raise JumpError(f"unknown disturbance {disturb!r}; expected none or table2")
+        self.experts = experts
+        self.params = params
+        self.n = num_envs
+        self.corrector = corrector
+        self.cfg = params.transitions
+        self.sim = RobotBatch(
+            num_envs=num_envs,
+            control_dt=params.env.control_dt,
+            nthread=params.env.nthread,
+            max_abs_qvel=params.env.blowup.max_abs_qvel,
+        )
+        self.dt = params.env.control_dt
+        self.window_steps = np.array([round(self.cfg.windows[t] / self.dt) for t in TRANSITIONS])
+        self.tasks = {
+            n: PhaseTask(name, params) for n, name in ((1, "pushoff"), (2, "flight"), (3, "landing"))
+        }
+        self.seed = seed
+        self.disturb = disturb
+        self.reset()
+
+    def start_states(self, ids: np.ndarray, episode: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Push-off start states of envs ``ids`` for their ``episode``-th start, from
+        default_rng([seed, i, episode]) alone (so every variant gets the same starts for the same
+        seed), with the Table 2 disturbance when ``disturb == 'table2'``.
+        Returns qpos (n, 13), qvel (n, 12), foot clearance (n,)."""
+        rngs = [np.random.default_rng([self.seed, int(i), int(k)]) for i, k in zip(ids, episode, strict=True)]
+        u = np.stack([r.random(PhaseTask.draws()) for r in rngs])
+        qpos, qvel, clearance = self.tasks[1].sample_initial(u)
+        if self.disturb == "table2":
+            from pipeline.state import quat_to_rpy, rpy_to_quat
+
+            parts = [sample_disturbance(r, 1, self.params) for r in rngs]
+            dq, drpy, dv = (np.concatenate([p[j] for p in parts]) for j in range(3))
+            qpos[:, 7:13] += dq
+            qpos[:, 3:7] = rpy_to_quat(quat_to_rpy(qpos[:, 3:7]) + drpy)
+            qvel[:, 0:3] += dv
+        return qpos, qvel, clearance
+
+    def reset(self) -> np.ndarray:
+        """Start every env at its first push-off start state."""
+        self.episode = np.zeros(self.n, np.int64)
+        ids = np.arange(self.n)
+        self.sim.set_state(ids, *self.start_states(ids, self.episode))
+        self.phase = np.ones(self.n, np.int64)
+        self.prev_phase = np.zeros(self.n, np.int64)
+        self.t_phase = np.zeros(self.n)
+        self.window_tid = np.full(self.n, -1)
+        self.window_step = np.zeros(self.n, np.int64)
+        self.s_switch = np.zeros((self.n, S.STATE_DIM))
+        self.prev_action = np.zeros((self.n, 6))
+        self.alive = np.ones(self.n, bool)
+        self.state = self.sim.state()
+        return self.state
+
+    def respawn(self, ids: np.ndarray) -> None:
+        """Restart envs ``ids`` (e.g. after a fall) at their next push-off start state."""
+        ids = np.asarray(ids, np.int64)
+        if ids.size == 0:
+            return
+        self.episode[ids] += 1
+        self.sim.set_state(ids, *self.start_states(ids, self.episode[ids]))
+        self.phase[ids] = 1
+        self.prev_phase[ids] = 0
+        self.t_phase[ids] = 0.0
+        self.window_tid[ids] = -1
+        self.window_step[ids] = 0
+        self.s_switch[ids] = 0.0
+        self.prev_action[ids] = 0.0
+        self.alive[ids] = True
+        self.state[ids] = self.sim.state(ids)
+
+    def _act(self, phase: np.ndarray, states: np.ndarray) -> np.ndarray:
+        out = np.zeros((states.shape[0], 6))
+        for n in (1, 2, 3):
+            m = phase == n
+            if m.any():
+                out[m] = self.experts[n].act(states[m])
+        return out
+
+    def step(self) -> StepRecord:
+        """One control step of all N envs (dead envs are held with zero torque and ignored)."""
+        from pipeline.rewards import reward_terms, total_reward
+
+        s = self.state
+        in_win = self.window_tid >= 0
+        a_sel = self._act(self.phase, s)
+        a_out = np.zeros_like(a_sel)
+        if in_win.any():
+            a_out[in_win] = self._act(self.prev_phase[in_win], s[in_win])
+        a_diff = np.where(in_win[:, None], a_out - a_sel, 0.0)
+        a_trans = np.zeros_like(a_sel)
+        if self.corrector is not None and in_win.any():
+            o_trans = np.concatenate([a_diff, self.s_switch], axis=1)[in_win]
+            o_robot = np.concatenate([a_sel, s], axis=1)[in_win]
+            a_trans[in_win] = self.corrector(o_trans, o_robot)
+        a_fin = np.clip(a_sel + a_trans, -1.0, 1.0)
+        a_fin[~self.alive] = 0.0
+        k = np.where(in_win, self.window_step + 1, 0)
+        K = np.where(in_win, self.window_steps[np.clip(self.window_tid, 0, 2)], 1)
+        alpha = np.clip(k / K, 0.0, 1.0)
+        teacher = np.where(in_win[:, None], (1.0 - alpha)[:, None] * a_diff, 0.0)
+
+        blowup = self.sim.step(a_fin)
+        s2 = self.sim.state()
+        s2[blowup] = np.nan_to_num(s2[blowup], nan=0.0, posinf=0.0, neginf=0.0)
+        kin = self.sim.kinematics()
+        reward = np.zeros(self.n)
+        for n, task in self.tasks.items():
+            m = self.phase == n
+            if m.any():
+                terms = reward_terms(
+                    task.cfg,
+                    s2[m],
+                    kin.select(m),
+                    a_fin[m],
+                    self.prev_action[m],
+                )
+                reward[m] = total_reward(task.cfg, terms)
+        fall = self.tasks[1].fallen(s2, self.sim.knee_z()) & self.alive
+        rec = StepRecord(
+            state=s,
+            phase=self.phase.copy(),
+            a_select=a_sel,
+            a_out=a_out,
+            a_diff=a_diff,
+            a_trans=a_trans,
+            a_final=a_fin,
+            teacher=teacher,
+            in_window=in_win,
+            window_tid=self.window_tid.copy(),
+            window_step=self.window_step.copy(),
+            s_switch=self.s_switch.copy(),
+            reward=reward,
+            next_state=s2,
+            switched=np.full(self.n, -1),
+            fall=fall,
+            blowup=blowup & self.alive,
+            top=kin.top.copy(),
+            foot=kin.foot.copy(),
+        )
+        # windows advance; the manager switches phases
+        self.window_step = np.where(in_win, self.window_step + 1, 0)
+        closed = in_win & (self.window_step >= self.window_steps[np.clip(self.window_tid, 0, 2)])
+        self.window_tid[closed] = -1
+        self.t_phase += self.dt
+        new = next_phase(self.phase, s2, self.sim.foot_min_z(), self.t_phase, self.cfg)
+        new[~self.alive] = self.phase[~self.alive]
+        tid = transition_id(self.phase, new)
+        sw = tid >= 0
+        self.prev_phase[sw] = self.phase[sw]
+        self.phase = new
+        self.t_phase[sw] = 0.0
+        self.window_tid[sw] = tid[sw]
+        self.window_step[sw] = 0
+        self.s_switch[sw] = s2[sw]
+        rec.switched = tid
+        self.alive &= ~(fall | blowup)
+        self.prev_action = a_fin
+        self.state = s2
+        return rec

@@ -1,0 +1,178 @@
+"""Harvest transition windows from the composed controller (hard switching) into one LeRobot
+dataset per transition: exactly ``windows`` windows each (paper: 100 -> 2,000 / 5,000 / 10,000
+frames for t31 / t12 / t23 at 0.01 s).
+
+A window cut short by a fall (or a simulation blow-up) is dropped and replaced by a later one; the
+env restarts from a fresh push-off start. Windows are kept in the order they complete (step, then
+env index), so the same seed gives the same datasets.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipeline import keys as K
+from pipeline.composed import ComposedController
+from pipeline.config import Params
+from pipeline.datasets import feature_table, write_dataset
+from pipeline.errors import JumpError
+from pipeline.experts import load_expert
+from pipeline.transitions import TRANSITION_PHASES, TRANSITIONS
+
+PHASE_DIRS = {1: "pushoff", 2: "flight", 3: "landing"}
+PHASE_NAMES = {1: "push-off", 2: "flight", 3: "landing"}
+
+
+def load_experts(controller_dir: Path) -> dict[int, Any]:
+    controller_dir = Path(controller_dir)
+    if not controller_dir.is_dir():
+        raise JumpError(f"controller folder not found: {controller_dir}")
+    return {n: load_expert(controller_dir / d) for n, d in PHASE_DIRS.items()}
+
+
+def collect_windows(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    windows: int = 100,
+    num_envs: int = 100,
+    seed: int = 0,
+    max_steps: int = 20_000,
+    progress: Callable[[dict[str, int]], None] | None = None,
+) -> tuple[dict[str, list[dict[str, np.ndarray]]], dict[str, Any]]:
+    """Roll the hard-switching controller until every transition has ``windows`` full windows.
+
+    Returns ({tid: [episode dict]}, report with counts of replaced windows, falls, steps)."""
+    ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed)
+    dt = params.env.control_dt
+    kept: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in TRANSITIONS}
+    replaced = dict.fromkeys(TRANSITIONS, 0)
+    buf: list[dict[str, list] | None] = [None] * num_envs
+    falls = blowups = 0
+    step = 0
+    while any(len(kept[t]) < windows for t in TRANSITIONS):
+        if step >= max_steps:
+            short = {t: len(v) for t, v in kept.items()}
+            raise JumpError(
+                f"harvest gave up after {max_steps} steps with windows {short} (experts too weak?)"
+            )
+        r = ctl.step()
+        step += 1
+        ended = r.fall | r.blowup
+        for i in np.flatnonzero(r.in_window):
+            b = buf[i]
+            if b is None:
+                b = buf[i] = {k: [] for k in K.FEATURES}
+            tid = int(r.window_tid[i])
+            k = int(r.window_step[i])
+            b[K.STATE].append(r.state[i])
+            b[K.S_SWITCH].append(r.s_switch[i])
+            b[K.TIME_SINCE_SWITCH].append(k * dt)
+            b[K.ACTION].append(r.a_final[i])
+            b[K.A_OUT].append(r.a_out[i])
+            b[K.A_IN].append(r.a_select[i])
+            b[K.A_DIFF].append(r.a_diff[i])
+            b[K.A_SELECT].append(r.a_select[i])
+            b[K.TEACHER].append(r.teacher[i])
+            b[K.REWARD].append(r.reward[i])
+            b[K.TRANSITION_ID].append(tid)
+            full = k + 1 == ctl.window_steps[tid]
+            b[K.DONE].append(full)
+            b[K.COMPLETE].append(True)
+            name = TRANSITIONS[tid]
+            if ended[i]:
+                replaced[name] += 1
+                buf[i] = None
+            elif full:
+                if len(kept[name]) < windows:
+                    kept[name].append({key: np.asarray(v) for key, v in b.items()})
+                buf[i] = None
+        dead = np.flatnonzero(ended)
+        falls += int(r.fall.sum())
+        blowups += int(r.blowup.sum())
+        for i in dead:
+            buf[i] = None
+        ctl.respawn(dead)
+        if progress is not None and step % 20 == 0:
+            progress({t: len(v) for t, v in kept.items()})
+    report = {
+        "seed": seed,
+        "num_envs": num_envs,
+        "control_steps": step,
+        "sim_seconds": step * dt,
+        "falls": falls,
+        "blowups": blowups,
+        "windows": {t: len(v) for t, v in kept.items()},
+        "frames": {t: int(sum(len(e[K.STATE]) for e in v)) for t, v in kept.items()},
+        "replaced_windows": replaced,
+    }
+    return kept, report
+
+
+def harvest(
+    controller_dir: Path,
+    out_root: Path,
+    params: Params,
+    *,
+    windows: int = 100,
+    num_envs: int = 100,
+    seed: int = 0,
+    replace: bool = False,
+    progress: Callable[[str, dict[str, int]], None] | None = None,
+) -> dict[str, Any]:
+    """Collect the windows and write ``out_root/{t31,t12,t23}``; returns the harvest report."""
+    if not replace:
+        for t in TRANSITIONS:
+            if (out_root / t).exists():
+                raise JumpError(f"dataset exists: {out_root / t} (pass --replace to overwrite it)")
+    experts = load_experts(controller_dir)
+    t0 = time.perf_counter()
+    kept, report = collect_windows(
+        experts,
+        params,
+        windows=windows,
+        num_envs=num_envs,
+        seed=seed,
+        progress=None if progress is None else (lambda c: progress("collect", c)),
+    )
+    report["collect_s"] = time.perf_counter() - t0
+    report["controller"] = str(controller_dir)
+    report["experts"] = {PHASE_DIRS[n]: e.meta.get("params_hash") for n, e in experts.items()}
+    t1 = time.perf_counter()
+    for t in TRANSITIONS:
+        a, b = TRANSITION_PHASES[t]
+        desc = "\n".join(
+            [
+                f"Transition **{t}**: {PHASE_NAMES[a]} -> {PHASE_NAMES[b]} of a one-legged robot's jump "
+                "(MuJoCo), harvested from the composed controller with hard switching (no corrector).",
+                "",
+                f"- windows (episodes): {report['windows'][t]}, frames: {report['frames'][t]} "
+                f"({params.transitions.windows[t]} s at {1 / params.env.control_dt:.0f} Hz each)",
+                f"- windows cut short by a fall and replaced: {report['replaced_windows'][t]} "
+                "(every kept window is complete)",
+                f"- seed: {seed}; envs: {num_envs}; source experts: {controller_dir} "
+                f"(params hashes {report['experts']})",
+                "- teacher: `teacher.correction` = (1 - k/K) a_diff, a cross-fade from the outgoing to the "
+                "incoming expert over the K-step window",
+                "",
+                feature_table(),
+            ]
+        )
+        write_dataset(
+            out_root,
+            t,
+            kept[t],
+            task=f"transition {t}: {PHASE_NAMES[a]} -> {PHASE_NAMES[b]}",
+            description=desc,
+            replace=replace,
+            extra_files={"harvest.json": json.dumps({**report, "transition": t}, indent=2) + "\n"},
+            progress=None if progress is None else (lambda i, t=t: progress(f"write {t}", {t: i})),
+        )
+    report["write_s"] = time.perf_counter() - t1
+    return report

@@ -1,0 +1,71 @@
+"""Copy trained experts into ``models/release/`` (tracked in git) with a model card and their
+evaluation figures, so later stages and users can run without training first."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+from pipeline.config import PHASES, Params
+from pipeline.errors import JumpError
+from pipeline.eval_expert import evaluate_expert
+
+FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv")
+BARS = {
+    "pushoff": "takeoff upright (<10 deg) in >= 95 %, ballistic apex of the top within +-5 % of 2.5 m",
+    "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first",
+    "landing": ">= 95 % settle (no fall, |v| < 0.3 m/s, tilt < 10 deg) at the end of the 1 s window",
+}
+KEYS = {
+    "pushoff": ("success_rate", "takeoff_rate", "apex_m_mean", "apex_m_std", "apex_within_5pct_rate"),
+    "flight": ("success_rate", "max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate", "fall_rate"),
+    "landing": ("success_rate", "settled_rate", "fall_rate", "final_speed_mean"),
+}
+
+
+def release_experts(
+    src: Path, dst: Path, params: Params, *, episodes: int = 100, seed: int = 0
+) -> dict[str, Any]:
+    for phase in PHASES:
+        if not (src / phase / "model.zip").exists():
+            raise JumpError(f"no trained expert at {src / phase}")
+    dst.mkdir(parents=True, exist_ok=True)
+    results: dict[str, Any] = {}
+    for phase in PHASES:
+        (dst / phase).mkdir(exist_ok=True)
+        for f in FILES:
+            if (src / phase / f).exists():
+                shutil.copy(src / phase / f, dst / phase / f)
+        results[phase] = evaluate_expert(phase, dst / phase, params, episodes=episodes, seed=seed)
+    (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")
+    lines = [
+        "# Released phase experts",
+        "",
+        "SB3 PPO experts of the full profile, one folder per phase (`model.zip`, `vecnormalize.pkl`",
+        "with the observation statistics, `meta.json`, the training `curve.csv`). Load one with",
+        "`pipeline.experts.load_expert('models/release/<phase>')`; judge it with",
+        "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 0`.",
+        "",
+        "| phase | params hash | timesteps | wall (s) | steps/s |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for phase in PHASES:
+        meta = json.loads((dst / phase / "meta.json").read_text())
+        lines.append(
+            f"| {phase} | `{meta['params_hash']}` | {meta['timesteps']:,} | {meta['wall_s']:.0f} | "
+            f"{meta['timesteps'] / max(meta['wall_s'], 1e-9):,.0f} |"
+        )
+    lines += [
+        "",
+        f"## Evaluation ({episodes} episodes, seed {seed}, each on its own phase's start states)",
+        "",
+    ]
+    for phase in PHASES:
+        r = results[phase]
+        lines.append(
+            f"- **{phase}** (bar: {BARS[phase]}): " + ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
+        )
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
+    return results

@@ -1,0 +1,71 @@
+"""`jump evaluate` and the composed controller on the released experts."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipeline.composed import ComposedController, sample_disturbance
+from pipeline.harvest import load_experts
+from tests.conftest import ROOT
+
+JUMP = str(Path(sys.executable).with_name("jump"))
+RELEASE = ROOT / "models" / "release"
+
+
+def jump(*args, check=True):
+    return subprocess.run([JUMP, *args], cwd=ROOT, capture_output=True, text=True, check=check)
+
+
+@pytest.mark.parametrize("disturb", ["none", "table2"])
+def test_evaluate_cell(tmp_path, disturb):
+    out = tmp_path / "cell.json"
+    jump("evaluate", "--controller", str(RELEASE), "--variant", "hard", "--disturb", disturb,
+         "--episodes", "10", "--seed", "0", "--out", str(out))  # fmt: skip
+    res = json.loads(out.read_text())
+    for k in ("variant", "disturb", "episodes", "seed", "success_rate", "apex_m_mean", "apex_m_std",
+              "landing_x_m_mean", "landing_x_m_std", "landing_y_m_mean", "landing_y_m_std"):  # fmt: skip
+        assert k in res, k
+    assert set(res["switch_action_jump_max"]) == {"t31", "t12", "t23"}
+    assert res["disturb"] == disturb and res["episodes"] == 10 and 0 <= res["success_rate"] <= 1
+
+
+def test_same_seed_same_starts_for_every_variant(params):
+    experts = load_experts(RELEASE)
+    a = ComposedController(experts, params, num_envs=6, seed=4)
+    b = ComposedController(experts, params, num_envs=6, seed=4, corrector=lambda o, r: np.zeros((len(o), 6)))
+    np.testing.assert_array_equal(a.state, b.state)
+    d = ComposedController(experts, params, num_envs=6, seed=4, disturb="table2")
+    assert not np.array_equal(a.state, d.state)
+
+
+def test_table2_disturbance_statistics(params):
+    dq, drpy, dv = sample_disturbance(np.random.default_rng(0), 20000, params)
+    # |N(mu, sigma)| has mean close to mu when mu >> sigma; check against a direct sample
+    ref = np.random.default_rng(1)
+    for x, (mu, sd), conv in ((dq, params.disturbance.joint_angle_deg, np.rad2deg),
+                              (drpy, params.disturbance.base_angle_deg, np.rad2deg)):  # fmt: skip
+        assert abs(np.abs(conv(x)).mean() - np.abs(ref.normal(mu, sd, 200000)).mean()) < 0.05
+        assert abs((x > 0).mean() - 0.5) < 0.02
+    speed = np.linalg.norm(dv, axis=1)
+    mu, sd = params.disturbance.velocity_mps
+    assert abs(speed.mean() - np.abs(ref.normal(mu, sd, 200000)).mean()) < 0.01
+    assert np.allclose(dv[:, 2], 0.0)
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--variant", "soft"], "unknown variant"),
+        (["--controller", "/nonexistent/dir"], "not found"),
+        (["--episodes", "-3"], "episodes"),
+        (["--disturb", "wind"], "unknown disturbance"),
+    ],
+)
+def test_bad_arguments(args, msg):
+    base = ["evaluate", "--controller", str(RELEASE), "--episodes", "2"]
+    r = jump(*base, *args, check=False)
+    assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr

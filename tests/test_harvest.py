@@ -1,0 +1,129 @@
+"""Harvest into LeRobot datasets from the released experts: exact counts, three loaders, cards,
+determinism, no half-written data, no silent overwrite; `jump data info|show`."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipeline import keys as K
+from pipeline.errors import JumpError
+from tests.conftest import ROOT
+
+JUMP = str(Path(sys.executable).with_name("jump"))
+RELEASE = ROOT / "models" / "release"
+WINDOWS = 4
+FRAMES = {"t31": 20, "t12": 50, "t23": 100}
+
+
+def jump(*args, check=True):
+    return subprocess.run([JUMP, *args], cwd=ROOT, capture_output=True, text=True, check=check)
+
+
+@pytest.fixture(scope="module")
+def harvested(tmp_path_factory):
+    out = tmp_path_factory.mktemp("harvest") / "transitions"
+    r = jump(
+        "harvest", "--controller", str(RELEASE), "--out", str(out), "--windows", str(WINDOWS), "--envs", "20"
+    )
+    assert "t23" in r.stdout
+    return out
+
+
+@pytest.mark.parametrize("t", ["t31", "t12", "t23"])
+def test_exact_counts_and_three_loaders(harvested, t):
+    import pyarrow.parquet as pq
+    from datasets import load_dataset
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    root = harvested / t
+    ds = LeRobotDataset(f"onelegjump/{t}", root=root)
+    assert ds.meta.total_episodes == WINDOWS and ds.meta.total_frames == WINDOWS * FRAMES[t]
+    item = ds[0]
+    assert tuple(item[K.STATE].shape) == (22,) and tuple(item[K.S_SWITCH].shape) == (22,)
+    for k in (K.A_OUT, K.A_IN, K.A_DIFF, K.A_SELECT, K.TEACHER, K.ACTION):
+        assert tuple(item[k].shape) == (6,)
+    files = sorted(str(p) for p in (root / "data").glob("*/*.parquet"))
+    hf = load_dataset("parquet", data_files=files, split="train")
+    assert len(hf) == WINDOWS * FRAMES[t]
+    table = pq.read_table(files[0])
+    assert set(K.FEATURES) <= set(table.column_names)
+    tid = np.array(table.column(K.TRANSITION_ID).to_pylist()).ravel()
+    assert (tid == ["t31", "t12", "t23"].index(t)).all()
+    # a_diff = a_out - a_in, the teacher starts at a_diff and fades out, done on the last frame
+    a_out = np.array(table.column(K.A_OUT).to_pylist())
+    a_in = np.array(table.column(K.A_IN).to_pylist())
+    np.testing.assert_allclose(np.array(table.column(K.A_DIFF).to_pylist()), a_out - a_in, atol=1e-6)
+    teach = np.array(table.column(K.TEACHER).to_pylist())
+    ep = np.array(table.column("episode_index").to_pylist())
+    first = np.flatnonzero(np.r_[True, ep[1:] != ep[:-1]])
+    last = np.r_[first[1:] - 1, len(ep) - 1]
+    np.testing.assert_allclose(teach[last], 0.0, atol=1e-6)
+    done = np.array(table.column(K.DONE).to_pylist()).ravel()
+    assert done[last].all() and done.sum() == WINDOWS
+    card = (root / "README.md").read_text()
+    assert "replaced" in card and "teacher" in card and "seed" in card
+
+
+def test_same_seed_byte_identical_parquet(harvested, tmp_path):
+    again = tmp_path / "transitions"
+    jump(
+        "harvest",
+        "--controller",
+        str(RELEASE),
+        "--out",
+        str(again),
+        "--windows",
+        str(WINDOWS),
+        "--envs",
+        "20",
+    )
+    for t in FRAMES:
+        a = sorted((harvested / t / "data").glob("*/*.parquet"))
+        b = sorted((again / t / "data").glob("*/*.parquet"))
+        assert [p.read_bytes() for p in a] == [p.read_bytes() for p in b]
+
+
+def test_no_silent_overwrite(harvested):
+    r = jump("harvest", "--controller", str(RELEASE), "--out", str(harvested), "--windows", "1", check=False)
+    assert r.returncode == 2 and "--replace" in r.stderr
+
+
+def test_crash_leaves_no_half_dataset(tmp_path, monkeypatch):
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    from pipeline.datasets import write_dataset
+
+    calls = {"n": 0}
+    real = LeRobotDataset.save_episode
+
+    def boom(self, *a, **kw):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt  # as if the harvest were killed mid-write
+        return real(self, *a, **kw)
+
+    monkeypatch.setattr(LeRobotDataset, "save_episode", boom)
+    ep = {k: np.zeros((3, *f["shape"]), dtype=f["dtype"]) for k, f in K.FEATURES.items()}
+    with pytest.raises(KeyboardInterrupt):
+        write_dataset(tmp_path, "t12", [ep, ep, ep], task="x", description="x")
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(LeRobotDataset, "save_episode", real)
+    write_dataset(tmp_path, "t12", [ep], task="x", description="x")
+    with pytest.raises(JumpError, match="--replace"):
+        write_dataset(tmp_path, "t12", [ep], task="x", description="x")
+
+
+def test_data_info_and_show(harvested, tmp_path):
+    r = jump("data", "info", str(harvested / "t23"))
+    assert f"{WINDOWS} episodes, {WINDOWS * 100} frames" in r.stdout
+    png = tmp_path / "w.png"
+    r = jump("data", "show", str(harvested / "t12"), "--episode", "1", "--plot", str(png))
+    assert "50 frames" in r.stdout and png.stat().st_size > 1000
+    r = jump("data", "info", str(tmp_path / "nope"), check=False)
+    assert r.returncode == 2 and "not a LeRobot dataset" in r.stderr
+    info = json.loads((harvested / "t31" / "harvest.json").read_text())
+    assert info["windows"]["t31"] == WINDOWS

@@ -1,0 +1,42 @@
+"""The released experts in models/release do their job, judged by the eval command's own code on
+each phase's start distribution (100 episodes, seed 0), against the bars of the experts issue."""
+
+import json
+
+import pytest
+
+from pipeline.eval_expert import evaluate_expert
+from tests.conftest import ROOT
+
+RELEASE = ROOT / "models" / "release"
+
+
+@pytest.fixture(scope="module")
+def results(params):
+    return {
+        ph: evaluate_expert(ph, RELEASE / ph, params, episodes=100, seed=0)
+        for ph in ("pushoff", "flight", "landing")
+    }
+
+
+def test_release_folder_is_complete():
+    for ph in ("pushoff", "flight", "landing"):
+        for f in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
+            assert (RELEASE / ph / f).exists(), (ph, f)
+        meta = json.loads((RELEASE / ph / "meta.json").read_text())
+        assert meta["phase"] == ph and meta["timesteps"] > 0
+    assert "params hash" in (RELEASE / "MODEL_CARD.md").read_text()
+
+
+def test_pushoff_takes_off_upright_towards_the_apex(results):
+    r = results["pushoff"]
+    assert r["success_rate"] >= 0.95
+    assert abs(r["apex_m_mean"] - 2.5) <= 0.05 * 2.5
+
+
+def test_flight_stays_upright_and_lands_foot_first(results):
+    assert results["flight"]["success_rate"] >= 0.95
+
+
+def test_landing_settles(results):
+    assert results["landing"]["settled_rate"] >= 0.95
