@@ -30,6 +30,7 @@ phases:
     posture_roll_pitch: 50.0  # k_rp: weight of roll^2 + pitch^2 in r_p
     velocity_z: false
     calm_joint_vel: 0.002   # k_dq of r_w (extension)
+    success_bonus: 0.0      # extra step rewards paid at a successful end (extension)
     omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.05}
     weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2}
     init:
@@ -55,6 +56,7 @@ phases:
     posture_roll_pitch: 30.0
     velocity_z: false
     calm_joint_vel: 0.002
+    success_bonus: 0.0
     omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
     weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1, w: 0.1}
     init:                   # the released push-off expert's takeoffs, plus noise
@@ -81,7 +83,8 @@ phases:
     posture_roll_pitch: 30.0
     velocity_z: true      # r_v includes vz (extension)
     calm_joint_vel: 0.002
-    omega: {v: 3.0, h: 5.0, p: 1.0, c: 30.0, a: 0.5, w: 0.05}
+    success_bonus: 30.0     # settled at the end of the window (extension)
+    omega: {v: 0.5, h: 5.0, p: 3.0, c: 30.0, a: 0.5, w: 0.05}
     weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1, w: 0.1}
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window

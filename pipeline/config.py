@@ -97,6 +97,7 @@ class PhaseConfig:
     posture_roll_pitch: float
     velocity_z: bool
     calm_joint_vel: float
+    success_bonus: float
     omega: dict[str, float]
     weights: dict[str, float]
     init: InitConfig

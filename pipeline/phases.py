@@ -10,6 +10,10 @@ and every step reward is positive, so a policy could earn more by delaying the e
 the ground; tucking the leg in the air until the knee hits the floor). At the event, the step reward
 is paid once more for every remaining step of the horizon, so the return is about ``max_steps x``
 the quality of the event, and delaying never pays.
+
+Extension (``success_bonus``, landing): a settled end of the window is paid ``success_bonus`` step
+rewards more; without it the landing expert learns to hop on (a stable one-legged gait that keeps
+collecting step rewards) instead of settling.
 * landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
   Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``.
 
@@ -173,6 +177,8 @@ class PhaseTask:
             )
         if self.cfg.end_bonus:
             bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
+        if self.cfg.success_bonus:
+            bonus = bonus + np.where(success, self.cfg.success_bonus, 0.0)
         truncated = timeout & ~terminated
         return PhaseOutcome(terminated, truncated, success, fall, bonus)
 

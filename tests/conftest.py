@@ -1,17 +1,43 @@
+import dataclasses
 import os
 from pathlib import Path
 
 import pytest
+import yaml
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("HF_DATASETS_OFFLINE", "1")
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 ROOT = Path(__file__).resolve().parents[1]
+RELEASE = ROOT / "models" / "release"
+#: flight and landing start where the previous expert hands over; params.yaml points at the
+#: pipeline's own experts (DVC outputs, absent on a fresh clone), the tests at the released ones
+CHAIN = {"flight": RELEASE / "pushoff", "landing": RELEASE / "flight"}
+
+
+def release_chained(params):
+    phases = params.phases
+    for ph, src in CHAIN.items():
+        cfg = getattr(phases, ph)
+        cfg = dataclasses.replace(cfg, init=dataclasses.replace(cfg.init, from_expert=str(src)))
+        phases = dataclasses.replace(phases, **{ph: cfg})
+    return dataclasses.replace(params, phases=phases)
 
 
 @pytest.fixture(scope="session")
 def params():
     from pipeline.config import load_params
 
-    return load_params(ROOT / "params.yaml")
+    return release_chained(load_params(ROOT / "params.yaml"))
+
+
+@pytest.fixture(scope="session")
+def params_file(tmp_path_factory):
+    """A params.yaml for CLI tests: the repo's, chained to the released experts."""
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    for ph, src in CHAIN.items():
+        raw["phases"][ph]["init"]["from_expert"] = str(src)
+    path = tmp_path_factory.mktemp("params") / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return path

@@ -40,14 +40,28 @@ def test_batched_env_is_an_sb3_vecenv(params, phase):
 
 @pytest.mark.parametrize("phase", PHASES)
 def test_initial_states_follow_the_phase(params, phase):
+    from pipeline import state as S
+
     env = BatchedJumpEnv(phase, num_envs=20, params=params, seed=0)
-    obs = env.reset()
+    obs = env.reset().astype(np.float64)
     foot = env.core.sim.foot_min_z()
-    lo, hi = params.phase(phase).init.foot_clearance
-    assert (foot > lo - 1e-6).all() and (foot < hi + 1e-6).all()
-    vlo, vhi = params.phase(phase).init.vz
-    noise = params.phase(phase).init.base_lin_vel_noise
-    assert (obs[:, 3] > vlo - noise - 1e-5).all() and (obs[:, 3] < vhi + noise + 1e-5).all()
+    ini = params.phase(phase).init
+    if ini.from_expert is None:  # push-off: a randomised crouch standing on the floor
+        lo, hi = ini.foot_clearance
+        assert (foot > lo - 1e-6).all() and (foot < hi + 1e-6).all()
+        vlo, vhi = ini.vz
+        assert (obs[:, 3] > vlo - ini.base_lin_vel_noise - 1e-5).all()
+        assert (obs[:, 3] < vhi + ini.base_lin_vel_noise + 1e-5).all()
+        return
+    # flight / landing: a hand-over state of the previous expert, plus at most the noise
+    bank = env.core.task.bank
+    dq = np.abs(obs[:, None, S.JOINT_POS] - bank[None, :, S.JOINT_POS]).max(axis=2)
+    assert (dq.min(axis=1) <= ini.joint_noise + 1e-5).all()
+    assert (foot > -1e-3).all()
+    if phase == "flight":
+        assert (obs[:, 3] > 2.0).all() and (foot > 0.01).all()  # moving up, just off the floor
+    else:
+        assert (obs[:, 3] < 0).all() and (obs[:, S.H] < params.transitions.landing_prep_height + 0.05).all()
 
 
 def test_same_seed_same_rollout_other_seed_differs(params):

@@ -10,10 +10,9 @@ import pytest
 
 from pipeline.composed import ComposedController, sample_disturbance
 from pipeline.harvest import load_experts
-from tests.conftest import ROOT
+from tests.conftest import RELEASE, ROOT
 
 JUMP = str(Path(sys.executable).with_name("jump"))
-RELEASE = ROOT / "models" / "release"
 
 
 def jump(*args, check=True):

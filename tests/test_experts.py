@@ -28,9 +28,20 @@ def curve(path):
 
 
 @pytest.fixture(scope="module")
-def smoke_expert(tmp_path_factory):
+def smoke_expert(tmp_path_factory, params_file):
     out = tmp_path_factory.mktemp("exp") / "flight"
-    jump("train-expert", "flight", "--profile", "smoke", "--out", str(out), "--seed", "3")
+    jump(
+        "train-expert",
+        "flight",
+        "--profile",
+        "smoke",
+        "--out",
+        str(out),
+        "--seed",
+        "3",
+        "--params",
+        str(params_file),
+    )
     return out
 
 
@@ -47,9 +58,10 @@ def test_train_smoke_writes_an_expert(smoke_expert):
         assert 0.0 <= float(rows[-1][k]) <= max(1.0, float(rows[-1][k]))
 
 
-def test_eval_expert_command(smoke_expert, tmp_path):
+def test_eval_expert_command(smoke_expert, tmp_path, params_file):
     out = tmp_path / "e.json"
-    jump("eval-expert", "flight", "--model", str(smoke_expert), "--episodes", "12", "--out", str(out))
+    jump("eval-expert", "flight", "--model", str(smoke_expert), "--episodes", "12", "--out", str(out),
+         "--params", str(params_file))  # fmt: skip
     res = json.loads(out.read_text())
     assert res["episodes"] == 12 and 0.0 <= res["success_rate"] <= 1.0
     for k in ("max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate"):
@@ -75,27 +87,29 @@ def test_loader_applies_saved_normalisation(smoke_expert):
     assert ex.act(states).shape == (7, 6)
 
 
-def test_same_seed_same_expert(smoke_expert, tmp_path):
+def test_same_seed_same_expert(smoke_expert, tmp_path, params_file):
     again = tmp_path / "flight"
-    jump("train-expert", "flight", "--profile", "smoke", "--out", str(again), "--seed", "3")
+    jump(
+        "train-expert",
+        "flight",
+        "--profile",
+        "smoke",
+        "--out",
+        str(again),
+        "--seed",
+        "3",
+        "--params",
+        str(params_file),
+    )
     states = np.random.default_rng(1).normal(size=(16, 22)).astype(np.float32)
     np.testing.assert_array_equal(load_expert(smoke_expert).act(states), load_expert(again).act(states))
 
 
-def test_resume_after_kill_continues_the_step_counter(tmp_path):
+def test_resume_after_kill_continues_the_step_counter(tmp_path, params_file):
     out = tmp_path / "landing"
-    args = [
-        JUMP,
-        "train-expert",
-        "landing",
-        "--timesteps",
-        "96000",
-        "--checkpoint-every",
-        "1",
-        "--out",
-        str(out),
-    ]
-    proc = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd = ["train-expert", "landing", "--timesteps", "96000", "--checkpoint-every", "1"]
+    cmd += ["--out", str(out), "--params", str(params_file)]
+    proc = subprocess.Popen([JUMP, *cmd], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     meta = out / "checkpoint" / "meta.json"
     t0 = time.time()
     while time.time() - t0 < 120:
@@ -107,17 +121,7 @@ def test_resume_after_kill_continues_the_step_counter(tmp_path):
     killed_at = json.loads(meta.read_text())["timesteps"]
     assert 0 < killed_at < 96000
     before = curve(out / "checkpoint" / "curve.csv")
-    jump(
-        "train-expert",
-        "landing",
-        "--timesteps",
-        "96000",
-        "--checkpoint-every",
-        "1",
-        "--out",
-        str(out),
-        "--resume",
-    )
+    jump(*cmd, "--resume")
     final = json.loads((out / "meta.json").read_text())
     assert final["timesteps"] == 96000
     rows = curve(out / "curve.csv")

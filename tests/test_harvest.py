@@ -11,10 +11,9 @@ import pytest
 
 from pipeline import keys as K
 from pipeline.errors import JumpError
-from tests.conftest import ROOT
+from tests.conftest import RELEASE, ROOT
 
 JUMP = str(Path(sys.executable).with_name("jump"))
-RELEASE = ROOT / "models" / "release"
 WINDOWS = 4
 FRAMES = {"t31": 20, "t12": 50, "t23": 100}
 

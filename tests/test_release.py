@@ -6,9 +6,7 @@ import json
 import pytest
 
 from pipeline.eval_expert import evaluate_expert
-from tests.conftest import ROOT
-
-RELEASE = ROOT / "models" / "release"
+from tests.conftest import RELEASE
 
 
 @pytest.fixture(scope="module")
