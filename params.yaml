@@ -89,6 +89,7 @@ phases:
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
       max_tilt_deg: 10.0
+      max_foot_lift: 0.03   # m; a hop after touchdown ends the episode unsettled (extension)
     init:                   # the released flight expert's states at the 2 -> 3 switch, plus noise
       from_expert: models/experts/flight
       squat: [0.0, 0.0]

@@ -15,7 +15,7 @@ action starts where the old expert was (no jump) and hands over linearly.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -24,7 +24,7 @@ from pipeline.config import Params
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
 from pipeline.sim import RobotBatch
-from pipeline.transitions import TRANSITIONS, next_phase, transition_id
+from pipeline.transitions import TRANSITION_PHASES, TRANSITIONS, next_phase, transition_id
 
 #: corrector(o_trans (n, 28), o_robot (n, 28)) -> a_trans (n, 6)
 Corrector = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -51,27 +51,35 @@ def sample_disturbance(rng: np.random.Generator, n: int, params: Params) -> tupl
 
 @dataclass
 class StepRecord:
-    """What the controller did in one control step, each (N, ...)."""
+    """What the controller did in one control step. Windows are per transition (index order
+    :data:`TRANSITIONS`: t31, t12, t23): each runs its full length after its switch, even if the
+    manager switches again inside it (the push-off lasts < 0.1 s, shorter than the 0.2 s t31 window);
+    the most recently opened one is the *active* window, the one a corrector acts in."""
 
     state: np.ndarray  # state the actions were computed from (N, 22)
     phase: np.ndarray  # active phase (N,)
-    a_select: np.ndarray  # (N, 6)
-    a_out: np.ndarray  # (N, 6), zeros outside windows
-    a_diff: np.ndarray  # (N, 6)
-    a_trans: np.ndarray  # (N, 6) correction applied
+    a_select: np.ndarray  # selected expert's action (N, 6)
+    a_trans: np.ndarray  # correction applied (N, 6)
     a_final: np.ndarray  # (N, 6)
-    teacher: np.ndarray  # (N, 6) BC label correction (1 - alpha) a_diff, zeros outside windows
-    in_window: np.ndarray  # (N,) bool
-    window_tid: np.ndarray  # (N,) transition index of the open window, -1 none
-    window_step: np.ndarray  # (N,) 0-based step inside the window
-    s_switch: np.ndarray  # (N, 22)
+    win_open: np.ndarray  # (N, 3) bool, window of each transition open at this step
+    win_step: np.ndarray  # (N, 3) 0-based step inside each open window (-1 closed)
+    s_switch: np.ndarray  # (N, 3, 22) state at each transition's switch
+    a_out: np.ndarray  # (N, 3, 6) outgoing expert of each open window's transition
+    a_in: np.ndarray  # (N, 3, 6) incoming expert of each open window's transition
+    a_diff: np.ndarray  # (N, 3, 6) a_out - a_in
+    teacher: np.ndarray  # (N, 3, 6) BC label (1 - alpha) a_diff
+    active: np.ndarray  # (N,) transition index of the active window, -1 none
     reward: np.ndarray  # (N,) phase reward of the active phase
     next_state: np.ndarray  # (N, 22)
     switched: np.ndarray  # (N,) transition index of a switch at the end of this step, -1 none
     fall: np.ndarray  # (N,) bool
     blowup: np.ndarray  # (N,) bool
-    top: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (N, 3) top position after the step
-    foot: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (N, 3) foot position after the step
+    top: np.ndarray  # (N, 3) top position after the step
+    foot: np.ndarray  # (N, 3) foot position after the step
+
+    @property
+    def in_window(self) -> np.ndarray:
+        return self.active >= 0
 
 
 class ComposedController:
@@ -81,8 +89,8 @@ class ComposedController:
         experts: {1: pushoff, 2: flight, 3: landing} objects with ``act(states (n, 22)) -> (n, 6)``.
         params: validated params.
         num_envs: N.
-        corrector: optional callable, active only inside transition windows.
-        seed: seed of the start states (env i: default_rng(seed + i)) and disturbances.
+        corrector: optional callable, active only inside transition windows (the active one).
+        seed: seed of the start states (env i's k-th start: default_rng([seed, i, k])).
         disturb: ``"none"`` or ``"table2"``.
     """
 
@@ -136,19 +144,26 @@ class ComposedController:
             qvel[:, 0:3] += dv
         return qpos, qvel, clearance
 
+    def _clear(self, ids: np.ndarray) -> None:
+        self.phase[ids] = 1
+        self.t_phase[ids] = 0.0
+        self.win_step[ids] = -1
+        self.s_switch[ids] = 0.0
+        self.prev_action[ids] = 0.0
+        self.alive[ids] = True
+
     def reset(self) -> np.ndarray:
         """Start every env at its first push-off start state."""
-        self.episode = np.zeros(self.n, np.int64)
-        ids = np.arange(self.n)
+        n = self.n
+        self.episode = np.zeros(n, np.int64)
+        self.phase = np.ones(n, np.int64)
+        self.t_phase = np.zeros(n)
+        self.win_step = np.full((n, 3), -1, np.int64)
+        self.s_switch = np.zeros((n, 3, S.STATE_DIM))
+        self.prev_action = np.zeros((n, 6))
+        self.alive = np.ones(n, bool)
+        ids = np.arange(n)
         self.sim.set_state(ids, *self.start_states(ids, self.episode))
-        self.phase = np.ones(self.n, np.int64)
-        self.prev_phase = np.zeros(self.n, np.int64)
-        self.t_phase = np.zeros(self.n)
-        self.window_tid = np.full(self.n, -1)
-        self.window_step = np.zeros(self.n, np.int64)
-        self.s_switch = np.zeros((self.n, S.STATE_DIM))
-        self.prev_action = np.zeros((self.n, 6))
-        self.alive = np.ones(self.n, bool)
         self.state = self.sim.state()
         return self.state
 
@@ -159,14 +174,7 @@ class ComposedController:
             return
         self.episode[ids] += 1
         self.sim.set_state(ids, *self.start_states(ids, self.episode[ids]))
-        self.phase[ids] = 1
-        self.prev_phase[ids] = 0
-        self.t_phase[ids] = 0.0
-        self.window_tid[ids] = -1
-        self.window_step[ids] = 0
-        self.s_switch[ids] = 0.0
-        self.prev_action[ids] = 0.0
-        self.alive[ids] = True
+        self._clear(ids)
         self.state[ids] = self.sim.state(ids)
 
     def _act(self, phase: np.ndarray, states: np.ndarray) -> np.ndarray:
@@ -177,82 +185,92 @@ class ComposedController:
                 out[m] = self.experts[n].act(states[m])
         return out
 
+    def active_window(self) -> np.ndarray:
+        """(N,) the most recently opened open window (the corrector's), -1 where none is open."""
+        steps = np.where(self.win_step >= 0, self.win_step, np.iinfo(np.int64).max)
+        act = np.argmin(steps, axis=1)
+        return np.where((self.win_step >= 0).any(axis=1), act, -1)
+
     def step(self) -> StepRecord:
         """One control step of all N envs (dead envs are held with zero torque and ignored)."""
         from pipeline.rewards import reward_terms, total_reward
 
         s = self.state
-        in_win = self.window_tid >= 0
+        n = self.n
         a_sel = self._act(self.phase, s)
-        a_out = np.zeros_like(a_sel)
-        if in_win.any():
-            a_out[in_win] = self._act(self.prev_phase[in_win], s[in_win])
-        a_diff = np.where(in_win[:, None], a_out - a_sel, 0.0)
+        win_open = self.win_step >= 0
+        a_out = np.zeros((n, 3, 6))
+        a_in = np.zeros((n, 3, 6))
+        for t, name in enumerate(TRANSITIONS):
+            m = win_open[:, t]
+            if m.any():
+                src, dst = TRANSITION_PHASES[name]
+                a_out[m, t] = self.experts[src].act(s[m])
+                same = m & (self.phase == dst)
+                a_in[same, t] = a_sel[same]
+                other = m & ~same
+                if other.any():
+                    a_in[other, t] = self.experts[dst].act(s[other])
+        a_diff = np.where(win_open[..., None], a_out - a_in, 0.0)
+        k = np.where(win_open, self.win_step + 1, 0)
+        alpha = np.clip(k / self.window_steps[None, :], 0.0, 1.0)
+        teacher = np.where(win_open[..., None], (1.0 - alpha)[..., None] * a_diff, 0.0)
+        active = self.active_window()
         a_trans = np.zeros_like(a_sel)
+        in_win = active >= 0
         if self.corrector is not None and in_win.any():
-            o_trans = np.concatenate([a_diff, self.s_switch], axis=1)[in_win]
-            o_robot = np.concatenate([a_sel, s], axis=1)[in_win]
-            a_trans[in_win] = self.corrector(o_trans, o_robot)
+            idx = np.flatnonzero(in_win)
+            o_trans = np.concatenate([a_diff[idx, active[idx]], self.s_switch[idx, active[idx]]], axis=1)
+            o_robot = np.concatenate([a_sel[idx], s[idx]], axis=1)
+            a_trans[idx] = self.corrector(o_trans, o_robot)
         a_fin = np.clip(a_sel + a_trans, -1.0, 1.0)
         a_fin[~self.alive] = 0.0
-        k = np.where(in_win, self.window_step + 1, 0)
-        K = np.where(in_win, self.window_steps[np.clip(self.window_tid, 0, 2)], 1)
-        alpha = np.clip(k / K, 0.0, 1.0)
-        teacher = np.where(in_win[:, None], (1.0 - alpha)[:, None] * a_diff, 0.0)
 
         blowup = self.sim.step(a_fin)
         s2 = self.sim.state()
         s2[blowup] = np.nan_to_num(s2[blowup], nan=0.0, posinf=0.0, neginf=0.0)
         kin = self.sim.kinematics()
-        reward = np.zeros(self.n)
-        for n, task in self.tasks.items():
-            m = self.phase == n
+        reward = np.zeros(n)
+        for ph, task in self.tasks.items():
+            m = self.phase == ph
             if m.any():
-                terms = reward_terms(
-                    task.cfg,
-                    s2[m],
-                    kin.select(m),
-                    a_fin[m],
-                    self.prev_action[m],
-                )
+                terms = reward_terms(task.cfg, s2[m], kin.select(m), a_fin[m], self.prev_action[m])
                 reward[m] = total_reward(task.cfg, terms)
         fall = self.tasks[1].fallen(s2, self.sim.knee_z()) & self.alive
         rec = StepRecord(
             state=s,
             phase=self.phase.copy(),
             a_select=a_sel,
-            a_out=a_out,
-            a_diff=a_diff,
             a_trans=a_trans,
             a_final=a_fin,
-            teacher=teacher,
-            in_window=in_win,
-            window_tid=self.window_tid.copy(),
-            window_step=self.window_step.copy(),
+            win_open=win_open,
+            win_step=self.win_step.copy(),
             s_switch=self.s_switch.copy(),
+            a_out=a_out,
+            a_in=a_in,
+            a_diff=a_diff,
+            teacher=teacher,
+            active=active,
             reward=reward,
             next_state=s2,
-            switched=np.full(self.n, -1),
+            switched=np.full(n, -1),
             fall=fall,
             blowup=blowup & self.alive,
             top=kin.top.copy(),
             foot=kin.foot.copy(),
         )
-        # windows advance; the manager switches phases
-        self.window_step = np.where(in_win, self.window_step + 1, 0)
-        closed = in_win & (self.window_step >= self.window_steps[np.clip(self.window_tid, 0, 2)])
-        self.window_tid[closed] = -1
+        # windows advance and close after their length; the manager switches phases
+        self.win_step = np.where(win_open, self.win_step + 1, -1)
+        self.win_step[self.win_step >= self.window_steps[None, :]] = -1
         self.t_phase += self.dt
         new = next_phase(self.phase, s2, self.sim.foot_min_z(), self.t_phase, self.cfg)
         new[~self.alive] = self.phase[~self.alive]
         tid = transition_id(self.phase, new)
-        sw = tid >= 0
-        self.prev_phase[sw] = self.phase[sw]
+        sw = np.flatnonzero(tid >= 0)
         self.phase = new
         self.t_phase[sw] = 0.0
-        self.window_tid[sw] = tid[sw]
-        self.window_step[sw] = 0
-        self.s_switch[sw] = s2[sw]
+        self.win_step[sw, tid[sw]] = 0
+        self.s_switch[sw, tid[sw]] = s2[sw]
         rec.switched = tid
         self.alive &= ~(fall | blowup)
         self.prev_action = a_fin

@@ -86,6 +86,7 @@ class InitConfig:
 class SettleConfig:
     max_speed: float
     max_tilt_deg: float
+    max_foot_lift: float  # m: after touchdown, the foot higher than this = a hop (ends the episode)
 
 
 @dataclass(frozen=True)

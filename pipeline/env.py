@@ -74,6 +74,7 @@ class PhaseCore:
         self.num_envs = num_envs
         self.steps = np.zeros(num_envs, np.int64)
         self.max_tilt = np.zeros(num_envs)
+        self.touched = np.zeros(num_envs, bool)
         self.prev_action = np.zeros((num_envs, 6))
         self._rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(num_envs)]
         nstate = self.sim.batch.nstate
@@ -106,6 +107,7 @@ class PhaseCore:
         self.sim.write_rows(ids, self._bank_rows[ids, k])
         st = self._bank_obs[ids, k]
         self.steps[ids] = 0
+        self.touched[ids] = False
         self.prev_action[ids] = 0.0
         self.max_tilt[ids] = np.maximum(np.abs(st[:, S.ROLL]), np.abs(st[:, S.PITCH]))
         return st
@@ -122,7 +124,9 @@ class PhaseCore:
         self.max_tilt = np.maximum(self.max_tilt, np.maximum(np.abs(st[:, S.ROLL]), np.abs(st[:, S.PITCH])))
         terms = reward_terms(self.task.cfg, st, self.sim.kinematics(), action, self.prev_action)
         reward = total_reward(self.task.cfg, terms)
-        out = self.task.outcome(st, self.sim.foot_min_z(), self.sim.knee_z(), self.steps, self.max_tilt)
+        foot_z = self.sim.foot_min_z()
+        self.touched |= foot_z < self.params.env.foot_contact_eps
+        out = self.task.outcome(st, foot_z, self.sim.knee_z(), self.steps, self.max_tilt, self.touched)
         reward = reward * (1.0 + out.bonus_steps)
         reward[blowup] = 0.0
         for k in terms:

@@ -67,11 +67,11 @@ def evaluate(
     for _ in range(int(round(max_time / params.env.control_dt))):
         r = ctl.step()
         live = ~done
-        first = r.in_window & (r.window_step == 0) & live
+        first = r.win_open & (r.win_step == 0) & live[:, None]  # first action after each switch
         if first.any():
             jmp = np.linalg.norm(r.a_final - prev_a, axis=1)
             for t in range(3):
-                m = first & (r.window_tid == t)
+                m = first[:, t]
                 jump_max[m, t] = np.maximum(jump_max[m, t], jmp[m])
         prev_a = r.a_final
         apex[live] = np.maximum(apex[live], r.next_state[live, S.H])
@@ -80,7 +80,7 @@ def evaluate(
         new_land = live & (ctl.phase == 3) & np.isnan(land_xy[:, 0]) & contact
         land_xy[new_land] = r.foot[new_land, :2]
         failed = live & (r.fall | r.blowup)
-        ok = live & r.in_window & (r.window_tid == 0) & (r.window_step + 1 == ctl.window_steps[0]) & ~failed
+        ok = live & r.win_open[:, 0] & (r.win_step[:, 0] + 1 == ctl.window_steps[0]) & ~failed
         success |= ok
         done |= failed | ok
         if record:

@@ -2,9 +2,11 @@
 dataset per transition: exactly ``windows`` windows each (paper: 100 -> 2,000 / 5,000 / 10,000
 frames for t31 / t12 / t23 at 0.01 s).
 
-A window cut short by a fall (or a simulation blow-up) is dropped and replaced by a later one; the
-env restarts from a fresh push-off start. Windows are kept in the order they complete (step, then
-env index), so the same seed gives the same datasets.
+A window cut short by a fall (or a simulation blow-up), or by the same switch happening again
+before it ended, is dropped and replaced by a later one; after a fall the env restarts from a fresh
+push-off start. Windows of different transitions may overlap (the push-off is shorter than the
+0.2 s t31 window): each runs its full length after its own switch. Windows are kept in the order
+they complete (step, then env index), so the same seed gives the same datasets.
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ def collect_windows(
     dt = params.env.control_dt
     kept: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in TRANSITIONS}
     replaced = dict.fromkeys(TRANSITIONS, 0)
-    buf: list[dict[str, list] | None] = [None] * num_envs
+    buf: list[list[dict[str, list] | None]] = [[None] * 3 for _ in range(num_envs)]
     falls = blowups = 0
     step = 0
     while any(len(kept[t]) < windows for t in TRANSITIONS):
@@ -65,39 +67,41 @@ def collect_windows(
         r = ctl.step()
         step += 1
         ended = r.fall | r.blowup
-        for i in np.flatnonzero(r.in_window):
-            b = buf[i]
+        for i, t in zip(*np.nonzero(r.win_open), strict=True):
+            b = buf[i][t]
+            k = int(r.win_step[i, t])
+            if k == 0 and b is not None:  # the same switch again before its window ended: restart it
+                replaced[TRANSITIONS[t]] += 1
+                b = None
             if b is None:
-                b = buf[i] = {k: [] for k in K.FEATURES}
-            tid = int(r.window_tid[i])
-            k = int(r.window_step[i])
+                b = buf[i][t] = {key: [] for key in K.FEATURES}
             b[K.STATE].append(r.state[i])
-            b[K.S_SWITCH].append(r.s_switch[i])
+            b[K.S_SWITCH].append(r.s_switch[i, t])
             b[K.TIME_SINCE_SWITCH].append(k * dt)
             b[K.ACTION].append(r.a_final[i])
-            b[K.A_OUT].append(r.a_out[i])
-            b[K.A_IN].append(r.a_select[i])
-            b[K.A_DIFF].append(r.a_diff[i])
+            b[K.A_OUT].append(r.a_out[i, t])
+            b[K.A_IN].append(r.a_in[i, t])
+            b[K.A_DIFF].append(r.a_diff[i, t])
             b[K.A_SELECT].append(r.a_select[i])
-            b[K.TEACHER].append(r.teacher[i])
+            b[K.TEACHER].append(r.teacher[i, t])
             b[K.REWARD].append(r.reward[i])
-            b[K.TRANSITION_ID].append(tid)
-            full = k + 1 == ctl.window_steps[tid]
+            b[K.TRANSITION_ID].append(t)
+            full = k + 1 == ctl.window_steps[t]
             b[K.DONE].append(full)
             b[K.COMPLETE].append(True)
-            name = TRANSITIONS[tid]
+            name = TRANSITIONS[t]
             if ended[i]:
                 replaced[name] += 1
-                buf[i] = None
+                buf[i][t] = None
             elif full:
                 if len(kept[name]) < windows:
                     kept[name].append({key: np.asarray(v) for key, v in b.items()})
-                buf[i] = None
+                buf[i][t] = None
         dead = np.flatnonzero(ended)
         falls += int(r.fall.sum())
         blowups += int(r.blowup.sum())
         for i in dead:
-            buf[i] = None
+            buf[i] = [None] * 3
         ctl.respawn(dead)
         if progress is not None and step % 20 == 0:
             progress({t: len(v) for t, v in kept.items()})

@@ -17,6 +17,9 @@ collecting step rewards) instead of settling.
 * landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
   Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``.
 
+Landing also ends, unsettled, at a hop: the foot more than ``settle.max_foot_lift`` above the
+floor after it has touched down (without this rule the expert learns to hop on, pogo-style).
+
 A fall (any phase) ends the episode: top below ``fall.min_top_height``, |roll| or |pitch| above
 ``fall.max_tilt_deg``, or the knee on the floor.
 """
@@ -143,6 +146,7 @@ class PhaseTask:
         knee_z: np.ndarray,
         steps: np.ndarray,
         max_tilt: np.ndarray,
+        touched: np.ndarray | None = None,
     ) -> PhaseOutcome:
         """Termination and success after a step.
 
@@ -152,6 +156,7 @@ class PhaseTask:
             knee_z: (N,) knee height.
             steps: (N,) steps taken in the episode, including this one.
             max_tilt: (N,) largest max(|roll|, |pitch|) so far in the episode, rad.
+            touched: (N,) the foot has touched the floor in this episode (landing's hop rule).
         """
         n = state.shape[0]
         fall = self.fallen(state, knee_z)
@@ -170,10 +175,14 @@ class PhaseTask:
             success = event & (max_tilt < np.deg2rad(succ_cfg.flight_max_tilt_deg))
         else:
             settle = self.cfg.settle
-            terminated = fall
+            hop = np.zeros(n, bool) if touched is None else touched & (foot_min_z > settle.max_foot_lift)
+            terminated = fall | hop
             speed = np.linalg.norm(state[:, S.LIN_VEL], axis=1)
             success = (
-                timeout & ~fall & (speed < settle.max_speed) & (tilt_now < np.deg2rad(settle.max_tilt_deg))
+                timeout
+                & ~terminated
+                & (speed < settle.max_speed)
+                & (tilt_now < np.deg2rad(settle.max_tilt_deg))
             )
         if self.cfg.end_bonus:
             bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)

@@ -186,3 +186,21 @@ def test_pushoff_takeoff_ends_episode_with_bonus(params):
     assert PhaseTask("pushoff", params).cfg.end_bonus
     ret_hold, _ = episode(hold)
     assert ret_push > ret_hold
+
+
+def test_landing_hop_rule_and_settle(params):
+    """Landing: a hop after touchdown ends the episode unsettled; settled only at the window's end."""
+    from pipeline import state as S
+
+    task = PhaseTask("landing", params)
+    st = np.zeros((3, 22))
+    st[:, S.H] = 1.75
+    lift = params.phase("landing").settle.max_foot_lift
+    foot = np.array([lift + 0.01, lift + 0.01, 0.0])
+    touched = np.array([True, False, True])
+    steps = np.full(3, params.phase("landing").max_steps)
+    out = task.outcome(st, foot, np.full(3, 0.5), steps, np.zeros(3), touched)
+    assert out.terminated.tolist() == [True, False, False]  # hop only after a touchdown
+    assert out.success.tolist() == [False, True, True]
+    early = task.outcome(st, foot, np.full(3, 0.5), steps - 1, np.zeros(3), touched)
+    assert not early.success.any()
