@@ -13,6 +13,21 @@ stages:
       - reports/bench_env.json:
           cache: false
 
+  bench_ppo:
+    cmd: python -m stages.bench_ppo
+    deps:
+      - pipeline/bench.py
+      - pipeline/env.py
+      - pipeline/sim.py
+      - pipeline/experts.py
+    params:
+      - env
+      - train.ppo
+      - phases.pushoff
+    metrics:
+      - reports/bench_ppo.json:
+          cache: false
+
   train_pushoff:
     cmd: python -m stages.train_expert pushoff
     deps:

@@ -439,16 +439,17 @@ def data_show(
     for c in ("t (s)", "h", "vz", "a_select", "a_diff", "teacher", "reward"):
         tab.add_column(c)
     fmt = lambda v: " ".join(f"{x:+.2f}" for x in v)  # noqa: E731
+    scalar = lambda v: v[0] if isinstance(v, list) else v  # noqa: E731  (shape-(1,) features)
     for i in idx:
         s = table[K.STATE][i]
         tab.add_row(
-            f"{table[K.TIME_SINCE_SWITCH][i][0]:.2f}",
+            f"{scalar(table[K.TIME_SINCE_SWITCH][i]):.2f}",
             f"{s[0]:.3f}",
             f"{s[3]:+.2f}",
             fmt(table[K.A_SELECT][i]),
             fmt(table[K.A_DIFF][i]),
             fmt(table[K.TEACHER][i]),
-            f"{table[K.REWARD][i][0]:.3f}",
+            f"{scalar(table[K.REWARD][i]):.3f}",
         )
     console.print(tab)
     if plot:
@@ -457,7 +458,7 @@ def data_show(
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        t = np.array([table[K.TIME_SINCE_SWITCH][i][0] for i in idx])
+        t = np.array([scalar(table[K.TIME_SINCE_SWITCH][i]) for i in idx])
         fig, ax = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
         ax[0].plot(t, [table[K.STATE][i][0] for i in idx])
         ax[0].set_ylabel("top height (m)")

@@ -78,18 +78,21 @@ def _write(
     ds = LeRobotDataset.create(
         repo_id=repo_id(name), fps=FPS, features=K.FEATURES, root=tmp, robot_type=ROBOT_TYPE, use_videos=False
     )
-    for i, ep in enumerate(episodes):
-        n = len(ep[K.STATE])
-        for t in range(n):
-            frame = {
-                k: np.asarray(ep[k][t], dtype=f["dtype"]).reshape(f["shape"]) for k, f in K.FEATURES.items()
-            }
-            frame["task"] = task
-            ds.add_frame(frame)
-        ds.save_episode()
-        if progress is not None:
-            progress(i + 1)
-    ds.finalize()
+    try:
+        for i, ep in enumerate(episodes):
+            n = len(ep[K.STATE])
+            for t in range(n):
+                frame = {
+                    k: np.asarray(ep[k][t], dtype=f["dtype"]).reshape(f["shape"])
+                    for k, f in K.FEATURES.items()
+                }
+                frame["task"] = task
+                ds.add_frame(frame)
+            ds.save_episode()
+            if progress is not None:
+                progress(i + 1)
+    finally:
+        ds.finalize()  # closes LeRobot's parquet writers, also on the way out of an error
     card = create_lerobot_dataset_card(
         tags=["onelegjump", "skill-transition", "mujoco"],
         dataset_info=ds.meta.info,

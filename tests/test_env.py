@@ -54,8 +54,9 @@ def test_initial_states_follow_the_phase(params, phase):
         assert (obs[:, 3] < vhi + ini.base_lin_vel_noise + 1e-5).all()
         return
     # flight / landing: a hand-over state of the previous expert, plus at most the noise
-    bank = env.core.task.bank
-    dq = np.abs(obs[:, None, S.JOINT_POS] - bank[None, :, S.JOINT_POS]).max(axis=2)
+    m = env.model
+    bank_q = np.clip(env.core.task.bank[:, S.JOINT_POS], m.jnt_range[1:, 0], m.jnt_range[1:, 1])
+    dq = np.abs(obs[:, None, S.JOINT_POS] - bank_q[None]).max(axis=2)
     assert (dq.min(axis=1) <= ini.joint_noise + 1e-5).all()
     assert (foot > -1e-3).all()
     if phase == "flight":

@@ -1,0 +1,24 @@
+"""DVC stage `bench_ppo`: end-to-end PPO throughput -> reports/bench_ppo.json (dvc metrics)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from pipeline.bench import run_ppo_bench
+from pipeline.cli import write_json
+from pipeline.config import load_params
+
+
+def main(params_path: str = "params.yaml", out: str = "reports/bench_ppo.json") -> None:
+    params = load_params(params_path)
+    res = run_ppo_bench(params, seed=params.seed)
+    write_json(Path(out), res)
+    print(
+        f"PPO {res['ppo_env_steps_per_s']:,.0f} env steps/s, "
+        f"{res['ratio_vs_sb3_default_minibatch']:.1f}x SB3's default minibatch 64"
+    )
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
