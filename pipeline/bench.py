@@ -224,7 +224,6 @@ def ppo_throughput(
     import dataclasses
 
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
 
     torch.set_num_threads(1)
@@ -238,7 +237,7 @@ def ppo_throughput(
         over["net_arch"] = net_arch
     ppo = dataclasses.replace(ppo, **over)
     p = dataclasses.replace(params, train=dataclasses.replace(params.train, ppo=ppo))
-    from pipeline.experts import make_train_env
+    from pipeline.experts import make_ppo, make_train_env
 
     venv = make_train_env(p, phase, seed)
 
@@ -257,17 +256,7 @@ def ppo_throughput(
         def _on_step(self) -> bool:
             return True
 
-    model = PPO(
-        "MlpPolicy",
-        venv,
-        n_steps=ppo.n_steps,
-        batch_size=ppo.batch_size,
-        n_epochs=ppo.n_epochs,
-        learning_rate=ppo.learning_rate,
-        policy_kwargs={"net_arch": list(ppo.net_arch), "log_std_init": ppo.log_std_init},
-        seed=seed,
-        device="cpu",
-    )
+    model = make_ppo(venv, ppo, seed)
     cb = Split()
     steps = updates * ppo.n_steps * venv.num_envs
     wall = _timed(lambda: model.learn(steps, callback=cb))

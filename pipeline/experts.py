@@ -27,7 +27,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from pipeline.config import REWARD_TERMS, Params, check_phase
+from pipeline.config import REWARD_TERMS, Params, PPOConfig, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
 
@@ -182,6 +182,28 @@ def read_curve(path: Path) -> list[dict[str, Any]]:
         ]
 
 
+def make_ppo(venv: Any, ppo: PPOConfig, seed: int) -> PPO:
+    """SB3 PPO with the project's hyperparameters (``params.yaml: train.ppo``), on the CPU."""
+    return PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=ppo.n_steps,
+        batch_size=ppo.batch_size,
+        n_epochs=ppo.n_epochs,
+        learning_rate=ppo.learning_rate,
+        gamma=ppo.gamma,
+        gae_lambda=ppo.gae_lambda,
+        clip_range=ppo.clip_range,
+        ent_coef=ppo.ent_coef,
+        vf_coef=ppo.vf_coef,
+        max_grad_norm=ppo.max_grad_norm,
+        policy_kwargs={"net_arch": list(ppo.net_arch), "log_std_init": ppo.log_std_init},
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
+
+
 def stale_checkpoint(out_dir: Path, params: Params, phase: str) -> bool:
     """True when ``out_dir/checkpoint`` exists but was made with other params."""
     meta = out_dir / "checkpoint" / "meta.json"
@@ -245,24 +267,7 @@ def train_expert(
         wall_offset = float(old.get("wall_s", 0.0))
         done = int(old["timesteps"])
     else:
-        model = PPO(
-            "MlpPolicy",
-            venv,
-            n_steps=ppo.n_steps,
-            batch_size=ppo.batch_size,
-            n_epochs=ppo.n_epochs,
-            learning_rate=ppo.learning_rate,
-            gamma=ppo.gamma,
-            gae_lambda=ppo.gae_lambda,
-            clip_range=ppo.clip_range,
-            ent_coef=ppo.ent_coef,
-            vf_coef=ppo.vf_coef,
-            max_grad_norm=ppo.max_grad_norm,
-            policy_kwargs={"net_arch": list(ppo.net_arch), "log_std_init": ppo.log_std_init},
-            seed=seed,
-            device="cpu",
-            verbose=0,
-        )
+        model = make_ppo(venv, ppo, seed)
         done = 0
     from stable_baselines3.common.logger import configure
 
