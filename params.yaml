@@ -50,14 +50,14 @@ phases:
       top_height: 2.5
       body_length: 1.75
       foot_height: null
-      joint_angles: [0.0, 0.0, 0.15, 0.0, 0.3, 0.15]
+      joint_angles: [0.0, 0.0, 0.25, 0.0, 0.5, 0.25]  # touch down with a bent knee
     ballistic_height: true
     end_bonus: true         # at a foot-first touchdown (extension)
     posture_roll_pitch: 30.0
     velocity_z: false
     calm_joint_vel: 0.002
     success_bonus: 0.0
-    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
+    omega: {v: 2.0, h: 3.0, p: 1.0, c: 50.0, a: 0.5, w: 0.05}
     weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1, w: 0.1}
     init:                   # the released push-off expert's takeoffs, plus noise
       from_expert: models/experts/pushoff

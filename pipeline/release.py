@@ -25,6 +25,14 @@ KEYS = {
 }
 
 
+def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
+    """The experts issue's bar for ``phase`` on an eval-expert result."""
+    if phase == "pushoff":
+        target = params.phase("pushoff").targets.top_height
+        return r["success_rate"] >= 0.95 and abs(r["apex_m_mean"] - target) <= 0.05 * target
+    return r["success_rate"] >= 0.95
+
+
 def release_experts(
     src: Path, dst: Path, params: Params, *, episodes: int = 100, seed: int = 0
 ) -> dict[str, Any]:
@@ -64,8 +72,8 @@ def release_experts(
     ]
     for phase in PHASES:
         r = results[phase]
-        lines.append(
-            f"- **{phase}** (bar: {BARS[phase]}): " + ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
-        )
+        ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
+        figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
+        lines.append(f"- **{phase}** ({ok}: {BARS[phase]}): {figures}")
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
     return results

@@ -37,7 +37,7 @@ def test_flight_stays_upright_and_lands_foot_first(results):
 
 
 def test_landing_does_not_regress(results):
-    """The experts issue asks >= 95 % settled; the released landing expert reaches 5 % (it still
-    hops or tips after most impacts, see the issue notes). Until it is fixed, guard what it does."""
+    """The experts issue asks >= 95 % settled; the released landing expert reaches 30 % (it still
+    hops or tips after many impacts, see the issue notes). Until it is fixed, guard what it does."""
     r = results["landing"]
-    assert r["settled_rate"] >= 0.03 and r["fall_rate"] <= 0.5
+    assert r["settled_rate"] >= 0.25 and r["fall_rate"] <= 0.4
