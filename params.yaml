@@ -29,9 +29,11 @@ phases:
     end_bonus: true         # at takeoff, add (max_steps - t) * step reward (extension, see docs)
     posture_roll_pitch: 50.0  # k_rp: weight of roll^2 + pitch^2 in r_p
     velocity_z: false
-    calm_joint_vel: 0.002   # k_dq of r_w (extension)
+    calm_joint_vel: 0.0005  # k_dq of r_w (extension)
+    calm_spin: 50.0         # k_z of r_w: vertical angular momentum^2 (extension; no spinning takeoff)
     success_bonus: 0.0      # extra step rewards paid at a successful end (extension)
-    omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.05}
+    heading_frame: false      # expert input: velocities in the heading frame, yaw removed (extension)
+    omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2}
     weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2}
     init:
       squat: [0.15, 0.6]    # phi of the squat q = (0, 0, phi, 0, 2 phi, phi)
@@ -56,9 +58,11 @@ phases:
     posture_roll_pitch: 30.0
     velocity_z: false
     calm_joint_vel: 0.002
+    calm_spin: 0.0          # L_z is conserved in the air
     success_bonus: 0.0
-    omega: {v: 2.0, h: 3.0, p: 1.0, c: 50.0, a: 0.5, w: 0.05}
-    weights: {v: 0.05, h: 0.15, p: 0.4, c: 0.3, a: 0.1, w: 0.1}
+    heading_frame: false
+    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
+    weights: {v: 0.05, h: 0.15, p: 0.35, c: 0.4, a: 0.1, w: 0.1}
     init:                   # the released push-off expert's takeoffs, plus noise
       from_expert: models/experts/pushoff
       squat: [0.0, 0.0]
@@ -66,8 +70,8 @@ phases:
       joint_noise: 0.03
       base_angle_noise: 0.01
       base_lin_vel_noise: 0.05
-      base_ang_vel_noise: 0.05
-      joint_vel_noise: 0.5
+      base_ang_vel_noise: 0.03
+      joint_vel_noise: 0.15   # rad/s; 0.5 gave |L| 3x the takeoff's, more than any landing survives
       joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]
@@ -83,8 +87,10 @@ phases:
     posture_roll_pitch: 30.0
     velocity_z: true      # r_v includes vz (extension)
     calm_joint_vel: 0.002
+    calm_spin: 10.0
     success_bonus: 30.0     # settled at the end of the window (extension)
-    omega: {v: 0.5, h: 5.0, p: 3.0, c: 30.0, a: 0.5, w: 0.05}
+    heading_frame: true       # touchdowns come turned by up to ~1 rad
+    omega: {v: 2.0, h: 5.0, p: 3.0, c: 30.0, a: 0.5, w: 0.05}
     weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1, w: 0.1}
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
@@ -97,8 +103,8 @@ phases:
       joint_noise: 0.03
       base_angle_noise: 0.01
       base_lin_vel_noise: 0.05
-      base_ang_vel_noise: 0.05
-      joint_vel_noise: 0.5
+      base_ang_vel_noise: 0.03
+      joint_vel_noise: 0.15   # rad/s; 0.5 gave |L| 3x the takeoff's, more than any landing survives
       joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]

@@ -98,6 +98,8 @@ class PhaseConfig:
     posture_roll_pitch: float
     velocity_z: bool
     calm_joint_vel: float
+    calm_spin: float
+    heading_frame: bool  # the expert sees S.heading_frame(state) (velocities in its heading frame)
     success_bonus: float
     omega: dict[str, float]
     weights: dict[str, float]

@@ -8,7 +8,8 @@ initial states from ``numpy.random.default_rng(s + i)``.
 Observations are the paper's 22-d state (:mod:`pipeline.state`) as float32; actions are 6 values
 in [-1, 1] scaled by the motor gears to joint torques. ``infos`` carry each reward term as
 ``reward/v`` ... ``reward/a`` and, at an episode end, ``is_success``, ``fall``, ``sim_blowup`` and
-``terminal_observation`` (SB3 convention).
+``terminal_observation`` (SB3 convention), plus ``apex_m``, ``max_tilt_deg`` and ``com_foot_m``
+(horizontal distance of the CoM from the foot site at the end, m).
 """
 
 from __future__ import annotations
@@ -92,7 +93,8 @@ class PhaseCore:
         """Draw env i's next INIT_BANK initial states from its own generator (so env i's
         episodes depend on its seed alone), grounded once, ready to write on reset."""
         u = self._rngs[i].random((INIT_BANK, PhaseTask.draws()))
-        rows = self.sim.make_rows(*self.task.sample_initial(u))
+        qpos, qvel, clearance = self.task.sample_initial(u)
+        rows = self.sim.make_rows(qpos, qvel, clearance, min_foot_clearance=self.task.min_foot_clearance)
         self._bank_rows[i] = rows
         self._bank_obs[i] = S.build_state(*self.sim.rows_qpos_qvel(rows))
         self._bank_next[i] = 0
@@ -259,6 +261,8 @@ class BatchedJumpEnv(VecEnv):
             terminal = obs[idx].astype(np.float32)
             apex = ballistic_apex(obs[idx])
             tilt = np.rad2deg(self.core.max_tilt[idx])
+            kin = self.core.sim.kinematics()
+            com_foot = np.linalg.norm(kin.com[idx, :2] - kin.foot[idx, :2], axis=1)
             self.stats.add_episodes(r, idx, self.core.steps[idx], self._ep_return[idx])
             for j, i in enumerate(idx):
                 info = infos[i]
@@ -271,6 +275,7 @@ class BatchedJumpEnv(VecEnv):
                 info["episode_return"] = float(self._ep_return[i])
                 info["apex_m"] = float(apex[j])
                 info["max_tilt_deg"] = float(tilt[j])
+                info["com_foot_m"] = float(com_foot[j])
             self._ep_return[idx] = 0.0
             obs[idx] = self.core.reset(idx)
             self.episodes_done += idx.size

@@ -8,7 +8,8 @@ out of the figures afterwards), with the expert acting deterministically. Figure
 * push-off: ``takeoff_rate``, ``apex_m_mean`` / ``apex_m_std`` (ballistic apex of the top at takeoff,
   h + vz^2/2g, over the episodes that took off), ``apex_within_5pct_rate``, ``takeoff_tilt_deg_max``;
 * flight: ``max_abs_roll_deg`` / ``max_abs_pitch_deg`` (largest over the flight, mean and max over
-  episodes), ``touchdown_rate`` (foot first, no fall);
+  episodes), ``touchdown_rate`` (foot first, no fall), ``touchdown_com_foot_m_mean`` / ``_p90``
+  (horizontal CoM-to-foot distance at touchdown: what the landing expert inherits);
 * landing: ``settled_rate`` (= success), ``final_speed_mean``.
 """
 
@@ -48,6 +49,7 @@ def evaluate_expert(
     final = np.zeros((n, S.STATE_DIM))
     rec: dict[str, np.ndarray] = {k: np.zeros(n, bool) for k in ("success", "fall", "blowup", "truncated")}
     steps = np.zeros(n, int)
+    com_foot = np.zeros(n)
     ret = np.zeros(n)
     while active.any():
         obs, rew, done, infos = env.step(expert.act(obs))
@@ -66,6 +68,7 @@ def evaluate_expert(
             rec["blowup"][i] = info["sim_blowup"]
             rec["truncated"][i] = info["TimeLimit.truncated"]
             steps[i] = info["episode_steps"]
+            com_foot[i] = info["com_foot_m"]
         active &= ~done
     out: dict[str, Any] = {
         "phase": phase,
@@ -94,12 +97,15 @@ def evaluate_expert(
         )
     elif phase == "flight":
         roll, pitch = np.rad2deg(max_roll), np.rad2deg(max_pitch)
+        td = ~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]
         out.update(
             max_abs_roll_deg=float(roll.max()),
             max_abs_pitch_deg=float(pitch.max()),
             max_abs_roll_deg_mean=float(roll.mean()),
             max_abs_pitch_deg_mean=float(pitch.mean()),
-            touchdown_rate=float((~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]).mean()),
+            touchdown_rate=float(td.mean()),
+            touchdown_com_foot_m_mean=float(com_foot[td].mean()) if td.any() else float("nan"),
+            touchdown_com_foot_m_p90=float(np.percentile(com_foot[td], 90)) if td.any() else float("nan"),
         )
     else:
         speed = np.linalg.norm(final[:, S.LIN_VEL], axis=1)

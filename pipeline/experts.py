@@ -25,8 +25,9 @@ import numpy as np
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
+from pipeline import state as S
 from pipeline.config import REWARD_TERMS, Params, PPOConfig, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
@@ -212,8 +213,27 @@ def stale_checkpoint(out_dir: Path, params: Params, phase: str) -> bool:
     return json.loads(meta.read_text()).get("params_hash") != params_hash(params, phase)
 
 
-def make_train_env(params: Params, phase: str, seed: int, num_envs: int | None = None) -> VecMonitor:
+class HeadingFrameObs(VecEnvWrapper):
+    """Observations (and ``terminal_observation``) through :func:`pipeline.state.heading_frame`."""
+
+    def reset(self) -> np.ndarray:
+        return S.heading_frame(self.venv.reset()).astype(np.float32)
+
+    def step_wait(self):
+        obs, rew, done, infos = self.venv.step_wait()
+        for i in np.flatnonzero(done):
+            term = infos[i].get("terminal_observation")
+            if term is not None:
+                infos[i]["terminal_observation"] = S.heading_frame(term)[0].astype(np.float32)
+        return S.heading_frame(obs).astype(np.float32), rew, done, infos
+
+
+def make_train_env(
+    params: Params, phase: str, seed: int, num_envs: int | None = None
+) -> VecMonitor | VecEnvWrapper:
     venv = VecMonitor(BatchedJumpEnv(phase, num_envs=num_envs, params=params, seed=seed))
+    if params.phase(phase).heading_frame:
+        venv = HeadingFrameObs(venv)
     ppo = params.train.ppo
     if ppo.norm_obs or ppo.norm_reward:
         venv = VecNormalize(
@@ -252,6 +272,7 @@ def train_expert(
         "total_timesteps": total_timesteps,
         "sb3_algo": "PPO",
         "num_envs": num_envs or params.env.num_envs,
+        "heading_frame": params.phase(phase).heading_frame,
     }
     venv = make_train_env(params, phase, seed, num_envs)
     rows: list[dict[str, Any]] = []
@@ -318,8 +339,6 @@ def handover_states(
     key = (str(Path(expert_dir).resolve()), phase, n, seed, params_hash(params, PREVIOUS_PHASE[phase]))
     if key in _HANDOVER_CACHE:
         return _HANDOVER_CACHE[key]
-    from pipeline import state as S
-
     expert = load_expert(expert_dir)
     env = BatchedJumpEnv(PREVIOUS_PHASE[phase], num_envs=n, params=params, seed=seed)
     obs = env.reset()
@@ -347,7 +366,8 @@ class Expert:
     """A trained phase expert, ready to act on raw 22-d states.
 
     ``act(states)`` maps (N, 22) states to (N, 6) actions in [-1, 1], applying the saved
-    observation normalisation; deterministic (the policy mean).
+    observation normalisation (after :func:`pipeline.state.heading_frame` when the expert was
+    trained on heading-frame inputs, ``meta["heading_frame"]``); deterministic (the policy mean).
     """
 
     def __init__(self, model: PPO, obs_rms: Any | None, clip_obs: float, eps: float, meta: dict) -> None:
@@ -357,8 +377,12 @@ class Expert:
         self.eps = eps
         self.meta = meta
         self.phase = meta.get("phase")
+        self.heading_frame = bool(meta.get("heading_frame", False))
 
     def normalize(self, states: np.ndarray) -> np.ndarray:
+        """Raw states (N, 22) -> the policy's inputs (N, 22) float32."""
+        if self.heading_frame:
+            states = S.heading_frame(states)
         x = np.asarray(states, dtype=np.float32)
         if self.obs_rms is None:
             return x

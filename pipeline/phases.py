@@ -66,6 +66,11 @@ class PhaseTask:
         self._lo, self._span = self._init_bounds()
         #: states to start from (n, 22) when ``init.from_expert`` is set; filled by the env
         self.bank: np.ndarray | None = None
+        #: flight starts off the floor by at least the takeoff guard's clearance: the joint noise
+        #: added to a takeoff state can lower the toe into touchdown range (an instant "landing")
+        self.min_foot_clearance = (
+            params.transitions.takeoff_foot_clearance if self.phase == "flight" else None
+        )
         self._joint_offset = np.asarray(self.cfg.init.joint_offset)
         self._joint_vel_offset = np.asarray(self.cfg.init.joint_vel_offset)
 

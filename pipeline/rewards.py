@@ -13,10 +13,15 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
   body upright; 0 gives the paper's joint-only sum);
 * ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot;
 * ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness;
-* ``r_w = exp(-w_w (|L|^2 + k_dq sum_i dq_i^2))`` -- extension, "calm": the robot's angular momentum
-  about its CoM (MuJoCo ``subtreeangmom``) and joint speeds (``k_dq = calm_joint_vel``). Without it the
-  push-off expert takes off with its joints swinging at 30-50 rad/s and ~5 kg m^2/s of pitch angular
-  momentum, which no flight expert can undo (angular momentum is conserved in the air).
+* ``r_w = exp(-w_w (|L|^2 + k_z L_z^2 + k_dq sum_i dq_i^2))`` -- extension, "calm": the robot's
+  angular momentum L about its CoM (MuJoCo ``subtreeangmom``, world frame), its vertical part again
+  with weight ``k_z = calm_spin``, and joint speeds (``k_dq = calm_joint_vel``). Without the |L| and
+  joint terms the push-off expert takes off with its joints swinging at 30-50 rad/s and ~5 kg m^2/s
+  of pitch angular momentum, which no flight expert can undo (angular momentum is conserved in the
+  air). The spin term: the robot is slender about its vertical axis (I_zz ~ 0.2 kg m^2), so |L|
+  barely sees a spin, yet L_z ~ 0.2 kg m^2/s at takeoff turns the torso at ~1 rad/s once the
+  joints stop swinging in the air; without ``k_z`` the robot touched down turned by up to 1.5 rad
+  with its drift sideways to the foot, and most landing falls were roll falls.
 """
 
 from __future__ import annotations
@@ -85,7 +90,11 @@ def reward_terms(
     c_err = np.einsum("ij,ij->i", dc, dc)
     a_err = np.einsum("ij,ij->i", da, da)
     jv = state[:, S.JOINT_VEL]
-    w_err = np.einsum("ij,ij->i", kin.angmom, kin.angmom) + cfg.calm_joint_vel * np.einsum("ij,ij->i", jv, jv)
+    w_err = (
+        np.einsum("ij,ij->i", kin.angmom, kin.angmom)
+        + cfg.calm_joint_vel * np.einsum("ij,ij->i", jv, jv)
+        + cfg.calm_spin * kin.angmom[:, 2] ** 2
+    )
     return {
         "v": np.exp(-om["v"] * v2),
         "h": np.exp(-om["h"] * h_err),

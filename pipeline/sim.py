@@ -137,24 +137,30 @@ class RobotBatch:
         qpos: np.ndarray,
         qvel: np.ndarray,
         foot_clearance: np.ndarray | None = None,
+        min_foot_clearance: float | None = None,
     ) -> np.ndarray:
         """Integration-state rows (n, nstate) for (qpos (n, 13), qvel (n, 12)), joints clipped to
         their ranges. A reset is a write of a whole row (time 0, no warm start, zero controls and
         applied forces), so a row made here is a complete initial state.
 
         With ``foot_clearance`` (n,), the base is moved vertically so that the lowest foot corner
-        is that far above the floor (0: standing on it); the kinematics for that run on a scratch
-        batch, not on these simulations.
+        is that far above the floor (0: standing on it); with ``min_foot_clearance``, only the
+        states whose foot is lower than that are lifted to it. The kinematics for both run on a
+        scratch batch, not on these simulations.
         """
         n = qpos.shape[0]
         rows = np.repeat(self._default_row[None], n, axis=0)
         q = qpos.copy()
         q[:, 7:13] = np.clip(q[:, 7:13], self._jnt_lo, self._jnt_hi)
-        if foot_clearance is not None:
+        if foot_clearance is not None or min_foot_clearance is not None:
             scratch = self._scratch(n)
             scratch.qpos[:] = q
             scratch.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
-            q[:, 2] += foot_clearance - scratch.foot_min_z()
+            z = scratch.foot_min_z()
+            if foot_clearance is not None:
+                q[:, 2] += foot_clearance - z
+            else:
+                q[:, 2] += np.maximum(min_foot_clearance - z, 0.0)
         rows[:, self._qpos_cols] = q
         rows[:, self._qvel_cols] = qvel
         return rows

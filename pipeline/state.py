@@ -91,3 +91,20 @@ def build_state(qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
     out[:, JOINT_POS] = qpos[:, 7:13]
     out[:, JOINT_VEL] = qvel[:, 6:12]
     return out
+
+
+def heading_frame(states: np.ndarray) -> np.ndarray:
+    """States as seen from the robot's heading: (N, 22) -> (N, 22) copy with the horizontal
+    velocity (vx, vy) rotated by -yaw and yaw set to 0.
+
+    The floor is flat and gravity vertical, so the physics does not depend on the heading; every
+    other entry (roll, pitch, base-frame rates, joints, heights) is already heading-free. An expert
+    trained on these inputs acts the same at any heading (``phases.<phase>.heading_frame``).
+    """
+    x = np.array(states, dtype=np.float64, ndmin=2)
+    c, s = np.cos(x[:, YAW]), np.sin(x[:, YAW])
+    vx, vy = x[:, 1].copy(), x[:, 2]
+    x[:, 1] = c * vx + s * vy
+    x[:, 2] = -s * vx + c * vy
+    x[:, YAW] = 0.0
+    return x

@@ -60,7 +60,8 @@ def test_initial_states_follow_the_phase(params, phase):
     assert (dq.min(axis=1) <= ini.joint_noise + 1e-5).all()
     assert (foot > -1e-3).all()
     if phase == "flight":
-        assert (obs[:, 3] > 2.0).all() and (foot > 0.01).all()  # moving up, just off the floor
+        # moving up, off the floor by at least the takeoff clearance (never an instant touchdown)
+        assert (obs[:, 3] > 2.0).all() and (foot > params.transitions.takeoff_foot_clearance - 1e-9).all()
     else:
         assert (obs[:, 3] < 0).all() and (obs[:, S.H] < params.transitions.landing_prep_height + 0.05).all()
 

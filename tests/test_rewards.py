@@ -21,7 +21,7 @@ def _known():
         top=np.array([[0.0, 0.0, 1.8]]),
         foot=np.array([[0.1, 0.0, 0.05]]),
         com=np.array([[0.0, 0.2, 1.0]]),
-        angmom=np.array([[0.5, -2.0, 0.0]]),
+        angmom=np.array([[0.5, -2.0, 0.3]]),
     )
     a = np.full((1, 6), 0.5)
     a_prev = np.zeros((1, 6))
@@ -49,7 +49,10 @@ def test_terms_by_hand(params):
         ),
         "c": np.exp(-om["c"] * (0.1**2 + 0.2**2)),
         "a": np.exp(-om["a"] * 6 * 0.25),
-        "w": np.exp(-om["w"] * (0.5**2 + 2.0**2 + cfg.calm_joint_vel * (3.0**2 + 1.0**2))),
+        "w": np.exp(
+            -om["w"]
+            * (0.5**2 + 2.0**2 + 0.3**2 * (1 + cfg.calm_spin) + cfg.calm_joint_vel * (3.0**2 + 1.0**2))
+        ),
     }
     assert set(terms) == {"v", "h", "p", "c", "a", "w"}
     for k, v in hand.items():

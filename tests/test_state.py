@@ -63,3 +63,33 @@ def test_build_state_is_vectorised():
     s = S.build_state(q, np.zeros((5, 12)))
     assert s.shape == (5, 22)
     np.testing.assert_allclose(s[:, 0], np.arange(5) + 0.7)
+
+
+def _turned(states: np.ndarray, angle: float) -> np.ndarray:
+    """The same physical states seen after turning the world by ``angle`` about the vertical."""
+    t = states.copy()
+    c, s = np.cos(angle), np.sin(angle)
+    t[:, 1], t[:, 2] = c * states[:, 1] - s * states[:, 2], s * states[:, 1] + c * states[:, 2]
+    t[:, S.YAW] = np.angle(np.exp(1j * (states[:, S.YAW] + angle)))
+    return t
+
+
+@pytest.mark.parametrize("angle", [0.3, -1.2, 3.0])
+def test_heading_frame_does_not_see_a_turn(angle):
+    rng = np.random.default_rng(1)
+    x = rng.normal(size=(5, S.STATE_DIM))
+    x[:, S.YAW] = rng.uniform(-np.pi, np.pi, 5)
+    a, b = S.heading_frame(x), S.heading_frame(_turned(x, angle))
+    np.testing.assert_allclose(a, b, atol=1e-12)
+    assert (a[:, S.YAW] == 0).all()
+    # speed kept, everything else untouched, input not modified
+    np.testing.assert_allclose(np.hypot(a[:, 1], a[:, 2]), np.hypot(x[:, 1], x[:, 2]))
+    keep = [i for i in range(S.STATE_DIM) if i not in (1, 2, S.YAW)]
+    np.testing.assert_array_equal(a[:, keep], x[:, keep])
+
+
+def test_heading_frame_of_a_robot_walking_forward():
+    x = np.zeros((1, S.STATE_DIM))
+    x[0, S.YAW] = np.pi / 2  # facing +y ...
+    x[0, 2] = 0.5  # ... and moving along +y: forward at 0.5 m/s
+    np.testing.assert_allclose(S.heading_frame(x)[0, 1:3], [0.5, 0.0], atol=1e-12)

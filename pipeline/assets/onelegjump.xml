@@ -6,6 +6,8 @@
   A squat that keeps the torso upright and the hip over the ankle is q = (0, 0, phi, 0, 2 phi, phi).
   Lengths (m): foot sole -> ankle 0.07, shank 0.45, thigh 0.45, hip -> waist 0.12,
   waist -> top of torso 0.70. Standing top height 1.79 m (see pipeline/robot.py for masses).
+  Foot: a 0.28 x 0.20 m box (no ankle roll joint, so the foot's width is the lateral support
+  the landing balances on; a 0.14 m wide foot lost most landings sideways).
   Torque limits (N m) are the motor gears; ctrl in [-1, 1] is the policy action.
 -->
 <mujoco model="onelegjump">
@@ -56,9 +58,9 @@
                 <geom name="shank" type="capsule" fromto="0 0 0 0 0 -0.45" size="0.05" mass="4"/>
                 <body name="foot" pos="0 0 -0.45">
                   <joint name="j6_ankle_pitch" axis="0 -1 0" range="-0.9 1.0"/>
-                  <geom name="foot" type="box" pos="0.04 0 -0.045" size="0.13 0.07 0.025" mass="1.5"/>
+                  <geom name="foot" type="box" pos="0.04 0 -0.045" size="0.14 0.10 0.025" mass="1.5"/>
                   <site name="foot" pos="0.04 0 -0.07" size="0.02"/>
-                  <site name="sole" type="box" pos="0.04 0 -0.045" size="0.135 0.075 0.03" rgba="0 0 0 0"/>
+                  <site name="sole" type="box" pos="0.04 0 -0.045" size="0.145 0.105 0.03" rgba="0 0 0 0"/>
                 </body>
               </body>
             </body>
