@@ -248,9 +248,11 @@ class BatchedJumpEnv(VecEnv):
         r = self.core.step(self._actions)
         self._actions = None
         t = r["terms"]
+        kv, kh, kp, kc, ka, kw = TERM_KEYS
+        # a dict display per env: half the cost of dict(zip(...)) at 100 envs
         infos: list[dict[str, Any]] = [
-            dict(zip(TERM_KEYS, row, strict=True))
-            for row in zip(*(t[k].tolist() for k in REWARD_TERMS), strict=True)
+            {kv: v, kh: h, kp: p, kc: c, ka: a, kw: w}
+            for v, h, p, c, a, w in zip(*(t[k].tolist() for k in REWARD_TERMS), strict=True)
         ]
         done = r["terminated"] | r["truncated"]
         obs = r["state"]
