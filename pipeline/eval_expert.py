@@ -10,7 +10,9 @@ out of the figures afterwards), with the expert acting deterministically. Figure
 * flight: ``max_abs_roll_deg`` / ``max_abs_pitch_deg`` (largest over the flight, mean and max over
   episodes), ``touchdown_rate`` (foot first, no fall), ``touchdown_com_foot_m_mean`` / ``_p90``
   (horizontal CoM-to-foot distance at touchdown: what the landing expert inherits);
-* landing: ``settled_rate`` (= success), ``final_speed_mean``.
+* landing: ``settled_rate`` (= success), ``final_speed_mean``, and where the rest went:
+  ``hop_rate`` (ended by the hop rule), ``unsettled_rate`` (up at the end of the window but still
+  moving or tilted); with ``fall_rate`` and ``blowups`` they add up to all episodes.
 """
 
 from __future__ import annotations
@@ -109,5 +111,11 @@ def evaluate_expert(
         )
     else:
         speed = np.linalg.norm(final[:, S.LIN_VEL], axis=1)
-        out.update(settled_rate=out["success_rate"], final_speed_mean=float(speed.mean()))
+        hop = ~rec["truncated"] & ~rec["fall"] & ~rec["blowup"]
+        out.update(
+            settled_rate=out["success_rate"],
+            final_speed_mean=float(speed.mean()),
+            hop_rate=float(hop.mean()),
+            unsettled_rate=float((rec["truncated"] & ~rec["success"]).mean()),
+        )
     return out

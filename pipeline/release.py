@@ -21,7 +21,14 @@ BARS = {
 KEYS = {
     "pushoff": ("success_rate", "takeoff_rate", "apex_m_mean", "apex_m_std", "apex_within_5pct_rate"),
     "flight": ("success_rate", "max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate", "fall_rate"),
-    "landing": ("success_rate", "settled_rate", "fall_rate", "final_speed_mean"),
+    "landing": (
+        "success_rate",
+        "settled_rate",
+        "fall_rate",
+        "hop_rate",
+        "unsettled_rate",
+        "final_speed_mean",
+    ),
 }
 
 

@@ -37,7 +37,16 @@ def test_flight_stays_upright_and_lands_foot_first(results):
 
 
 def test_landing_does_not_regress(results):
-    """The experts issue asks >= 95 % settled; the released landing expert reaches 30 % (it still
-    hops or tips after many impacts, see the issue notes). Until it is fixed, guard what it does."""
+    """The experts issue asks >= 95 % settled; the released landing expert settles 86 % (it
+    rebounds off the floor or is still moving at the end of the window, see the issue notes).
+    Until it is fixed, guard what it does, and that the outcome breakdown covers every episode."""
     r = results["landing"]
-    assert r["settled_rate"] >= 0.25 and r["fall_rate"] <= 0.4
+    assert r["settled_rate"] >= 0.8 and r["fall_rate"] <= 0.05
+    parts = (
+        r["settled_rate"]
+        + r["hop_rate"]
+        + r["unsettled_rate"]
+        + r["fall_rate"]
+        + r["blowups"] / r["episodes"]
+    )
+    assert parts == pytest.approx(1.0)
