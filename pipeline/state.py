@@ -103,7 +103,7 @@ def heading_frame(states: np.ndarray) -> np.ndarray:
     """
     x = np.array(states, dtype=np.float64, ndmin=2)
     c, s = np.cos(x[:, YAW]), np.sin(x[:, YAW])
-    vx, vy = x[:, 1].copy(), x[:, 2]
+    vx, vy = x[:, 1].copy(), x[:, 2].copy()
     x[:, 1] = c * vx + s * vy
     x[:, 2] = -s * vx + c * vy
     x[:, YAW] = 0.0

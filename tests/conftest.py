@@ -2,6 +2,7 @@ import dataclasses
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -41,3 +42,15 @@ def params_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("params") / "params.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return path
+
+
+def turned(states: np.ndarray, angle: float) -> np.ndarray:
+    """The same physical states (N, 22) seen after turning the world by ``angle`` about the
+    vertical: (vx, vy) rotated by ``angle``, yaw increased by it (wrapped to (-pi, pi])."""
+    from pipeline import state as S
+
+    t = np.array(states, dtype=np.float64)
+    c, s = np.cos(angle), np.sin(angle)
+    t[:, 1], t[:, 2] = c * states[:, 1] - s * states[:, 2], s * states[:, 1] + c * states[:, 2]
+    t[:, S.YAW] = np.angle(np.exp(1j * (states[:, S.YAW] + angle)))
+    return t

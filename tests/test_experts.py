@@ -88,19 +88,15 @@ def test_loader_applies_saved_normalisation(smoke_expert):
 
 
 def test_heading_frame_expert_acts_the_same_at_any_heading(smoke_expert):
-    from pipeline import state as S
+    from tests.conftest import turned
 
     ex = load_expert(smoke_expert)
-    rng = np.random.default_rng(2)
-    x = rng.normal(size=(6, 22))
-    turned = x.copy()
-    c, s = np.cos(0.9), np.sin(0.9)
-    turned[:, 1], turned[:, 2] = c * x[:, 1] - s * x[:, 2], s * x[:, 1] + c * x[:, 2]
-    turned[:, S.YAW] = x[:, S.YAW] + 0.9
+    x = np.random.default_rng(2).normal(size=(6, 22))
+    x_turned = turned(x, 0.9)
     ex.heading_frame = True
-    np.testing.assert_allclose(ex.act(x), ex.act(turned), atol=1e-6)
+    np.testing.assert_allclose(ex.act(x), ex.act(x_turned), atol=1e-6)
     ex.heading_frame = False
-    assert not np.allclose(ex.act(x), ex.act(turned), atol=1e-3)
+    assert not np.allclose(ex.act(x), ex.act(x_turned), atol=1e-3)
 
 
 def test_same_seed_same_expert(smoke_expert, tmp_path, params_file):

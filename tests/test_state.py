@@ -6,6 +6,7 @@ import pytest
 
 from pipeline import state as S
 from pipeline.robot import load_model
+from tests.conftest import turned
 
 
 def test_layout_order_is_the_papers():
@@ -65,21 +66,12 @@ def test_build_state_is_vectorised():
     np.testing.assert_allclose(s[:, 0], np.arange(5) + 0.7)
 
 
-def _turned(states: np.ndarray, angle: float) -> np.ndarray:
-    """The same physical states seen after turning the world by ``angle`` about the vertical."""
-    t = states.copy()
-    c, s = np.cos(angle), np.sin(angle)
-    t[:, 1], t[:, 2] = c * states[:, 1] - s * states[:, 2], s * states[:, 1] + c * states[:, 2]
-    t[:, S.YAW] = np.angle(np.exp(1j * (states[:, S.YAW] + angle)))
-    return t
-
-
 @pytest.mark.parametrize("angle", [0.3, -1.2, 3.0])
 def test_heading_frame_does_not_see_a_turn(angle):
     rng = np.random.default_rng(1)
     x = rng.normal(size=(5, S.STATE_DIM))
     x[:, S.YAW] = rng.uniform(-np.pi, np.pi, 5)
-    a, b = S.heading_frame(x), S.heading_frame(_turned(x, angle))
+    a, b = S.heading_frame(x), S.heading_frame(turned(x, angle))
     np.testing.assert_allclose(a, b, atol=1e-12)
     assert (a[:, S.YAW] == 0).all()
     # speed kept, everything else untouched, input not modified
