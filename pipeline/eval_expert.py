@@ -12,7 +12,14 @@ out of the figures afterwards), with the expert acting deterministically. Figure
   (horizontal CoM-to-foot distance at touchdown: what the landing expert inherits);
 * landing: ``settled_rate`` (= success), ``final_speed_mean``, and where the rest went:
   ``hop_rate`` (ended by the hop rule), ``unsettled_rate`` (up at the end of the window but still
-  moving or tilted); with ``fall_rate`` and ``blowups`` they add up to all episodes.
+  moving or tilted); with ``fall_rate`` and ``blowups`` they add up to all episodes. And how the
+  start decides it: ``settled_rate_near_start`` / ``settled_rate_far_start`` over the episodes that
+  start with the CoM within / beyond ``NEAR_START_M`` of the foot (horizontally), ``near_start_rate``.
+
+What every phase inherits from the one before, at its start: ``start_angmom_xy_mean`` / ``_p90``
+(horizontal angular momentum about the CoM, kg m^2/s: conserved in the air, so what a takeoff
+carries the flight must absorb by swinging the leg or tilting the torso) and
+``start_com_foot_m_mean`` / ``_p90`` (horizontal CoM-to-foot distance).
 """
 
 from __future__ import annotations
@@ -29,6 +36,9 @@ from pipeline.errors import JumpError
 from pipeline.experts import load_expert
 from pipeline.rewards import ballistic_apex
 
+#: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
+NEAR_START_M = 0.10
+
 
 def evaluate_expert(
     phase: str,
@@ -44,6 +54,9 @@ def evaluate_expert(
     expert = load_expert(model)
     env = BatchedJumpEnv(phase, num_envs=episodes, params=params, seed=seed)
     obs = env.reset()
+    kin0 = env.core.sim.kinematics()
+    start_l = np.linalg.norm(kin0.angmom[:, :2], axis=1)
+    start_cf = np.linalg.norm(kin0.com[:, :2] - kin0.foot[:, :2], axis=1)
     n = episodes
     active = np.ones(n, bool)
     max_roll = np.abs(obs[:, S.ROLL]).astype(float)
@@ -82,6 +95,10 @@ def evaluate_expert(
         "blowups": int(rec["blowup"].sum()),
         "episode_steps_mean": float(steps.mean()),
         "return_mean": float(ret.mean()),
+        "start_angmom_xy_mean": float(start_l.mean()),
+        "start_angmom_xy_p90": float(np.percentile(start_l, 90)),
+        "start_com_foot_m_mean": float(start_cf.mean()),
+        "start_com_foot_m_p90": float(np.percentile(start_cf, 90)),
     }
     if phase == "pushoff":
         took_off = ~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]
@@ -112,10 +129,14 @@ def evaluate_expert(
     else:
         speed = np.linalg.norm(final[:, S.LIN_VEL], axis=1)
         hop = ~rec["truncated"] & ~rec["fall"] & ~rec["blowup"]
+        near = start_cf <= NEAR_START_M
         out.update(
             settled_rate=out["success_rate"],
             final_speed_mean=float(speed.mean()),
             hop_rate=float(hop.mean()),
             unsettled_rate=float((rec["truncated"] & ~rec["success"]).mean()),
+            near_start_rate=float(near.mean()),
+            settled_rate_near_start=float(rec["success"][near].mean()) if near.any() else float("nan"),
+            settled_rate_far_start=float(rec["success"][~near].mean()) if (~near).any() else float("nan"),
         )
     return out

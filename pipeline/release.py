@@ -20,7 +20,16 @@ BARS = {
 }
 KEYS = {
     "pushoff": ("success_rate", "takeoff_rate", "apex_m_mean", "apex_m_std", "apex_within_5pct_rate"),
-    "flight": ("success_rate", "max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate", "fall_rate"),
+    "flight": (
+        "success_rate",
+        "max_abs_roll_deg",
+        "max_abs_pitch_deg",
+        "touchdown_rate",
+        "fall_rate",
+        "start_angmom_xy_mean",
+        "touchdown_com_foot_m_mean",
+        "touchdown_com_foot_m_p90",
+    ),
     "landing": (
         "success_rate",
         "settled_rate",
@@ -28,6 +37,9 @@ KEYS = {
         "hop_rate",
         "unsettled_rate",
         "final_speed_mean",
+        "start_com_foot_m_p90",
+        "settled_rate_near_start",
+        "settled_rate_far_start",
     ),
 }
 

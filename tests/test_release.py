@@ -36,6 +36,14 @@ def test_flight_stays_upright_and_lands_foot_first(results):
     assert results["flight"]["success_rate"] >= 0.95
 
 
+def test_flight_touches_down_with_the_com_over_the_foot(results):
+    """What the landing inherits: a landing that starts with the CoM more than ~0.15 m beside the
+    foot mostly fails (see the issue notes), so the flight expert's touchdowns must not drift."""
+    r = results["flight"]
+    assert r["touchdown_com_foot_m_p90"] <= 0.22
+    assert r["touchdown_com_foot_m_mean"] <= 0.13
+
+
 def test_landing_does_not_regress(results):
     """The experts issue asks >= 95 % settled; the released landing expert settles 86 % (it
     rebounds off the floor or is still moving at the end of the window, see the issue notes).
@@ -50,3 +58,12 @@ def test_landing_does_not_regress(results):
         + r["blowups"] / r["episodes"]
     )
     assert parts == pytest.approx(1.0)
+
+
+def test_landing_settles_from_touchdowns_over_the_foot(results):
+    """Where the landing misses the bar: starts with the CoM beside the foot. From starts with the
+    CoM within ``NEAR_START_M`` of the foot it does settle >= 95 %."""
+    r = results["landing"]
+    assert 0.5 <= r["near_start_rate"] <= 1.0
+    assert r["settled_rate_near_start"] >= 0.95
+    assert r["settled_rate_near_start"] >= r["settled_rate_far_start"]
