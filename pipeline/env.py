@@ -264,7 +264,7 @@ class BatchedJumpEnv(VecEnv):
             apex = ballistic_apex(obs[idx])
             tilt = np.rad2deg(self.core.max_tilt[idx])
             kin = self.core.sim.kinematics()
-            com_foot = np.linalg.norm(kin.com[idx, :2] - kin.foot[idx, :2], axis=1)
+            com_foot = np.linalg.norm(kin.com_foot_xy()[idx], axis=1)
             self.stats.add_episodes(r, idx, self.core.steps[idx], self._ep_return[idx])
             for j, i in enumerate(idx):
                 info = infos[i]

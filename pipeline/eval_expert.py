@@ -56,7 +56,7 @@ def evaluate_expert(
     obs = env.reset()
     kin0 = env.core.sim.kinematics()
     start_l = np.linalg.norm(kin0.angmom[:, :2], axis=1)
-    start_cf = np.linalg.norm(kin0.com[:, :2] - kin0.foot[:, :2], axis=1)
+    start_cf = np.linalg.norm(kin0.com_foot_xy(), axis=1)
     n = episodes
     active = np.ones(n, bool)
     max_roll = np.abs(obs[:, S.ROLL]).astype(float)

@@ -47,6 +47,10 @@ class Kinematics:
     def select(self, mask: np.ndarray) -> Kinematics:
         return Kinematics(self.top[mask], self.foot[mask], self.com[mask], self.angmom[mask])
 
+    def com_foot_xy(self) -> np.ndarray:
+        """Horizontal offset of the CoM from the foot site, (N, 2) m (r_c's error)."""
+        return self.com[:, :2] - self.foot[:, :2]
+
 
 def ballistic_apex(state: np.ndarray) -> np.ndarray:
     """Apex of the top if the body flew ballistically from here: h + max(vz, 0)^2 / 2g, (N,)."""
@@ -85,7 +89,7 @@ def reward_terms(
     p_err = np.einsum("ij,ij->i", dq, dq)
     if cfg.posture_roll_pitch:
         p_err += cfg.posture_roll_pitch * (state[:, S.ROLL] ** 2 + state[:, S.PITCH] ** 2)
-    dc = kin.com[:, :2] - kin.foot[:, :2]
+    dc = kin.com_foot_xy()
     da = action - prev_action
     c_err = np.einsum("ij,ij->i", dc, dc)
     a_err = np.einsum("ij,ij->i", da, da)
