@@ -67,6 +67,11 @@ class InitConfig:
     switch), plus the ``*_noise`` perturbations; ``squat``, the offsets, ``vz`` and
     ``foot_clearance`` are then unused. This keeps joint speeds, base rates and angular momentum
     correlated as they really are, which independent per-dimension sampling does not.
+
+    With ``joint_vel_noise_keeps_angmom`` (extension, for starts in the air) the joint-speed noise
+    is internal motion: the base angular velocity is corrected so that the robot's angular momentum
+    about its CoM is what it was without that noise (in the air nothing the joints do changes it).
+    ``base_ang_vel_noise`` still perturbs the angular momentum on purpose.
     """
 
     squat: tuple[float, float]
@@ -80,6 +85,7 @@ class InitConfig:
     vz: tuple[float, float]
     foot_clearance: tuple[float, float]
     from_expert: str | None = None
+    joint_vel_noise_keeps_angmom: bool = False
 
 
 @dataclass(frozen=True)
@@ -105,6 +111,11 @@ class PhaseConfig:
     weights: dict[str, float]
     init: InitConfig
     settle: SettleConfig | None = None
+    #: extension (push-off): the takeoff's end bonus is cut by this fraction times
+    #: clip((|L_xy| - free) / (full - free), 0, 1), L_xy the horizontal angular momentum at takeoff
+    end_bonus_angmom_cut: float = 0.0
+    end_bonus_angmom_free: float = 0.0  # kg m^2/s
+    end_bonus_angmom_full: float = 1.5  # kg m^2/s
 
 
 @dataclass(frozen=True)

@@ -94,6 +94,10 @@ class PhaseCore:
         episodes depend on its seed alone), grounded once, ready to write on reset."""
         u = self._rngs[i].random((INIT_BANK, PhaseTask.draws()))
         qpos, qvel, clearance = self.task.sample_initial(u)
+        if self.task.cfg.init.joint_vel_noise_keeps_angmom:
+            q = qpos.copy()
+            q[:, 7:13] = np.clip(q[:, 7:13], *self.sim.joint_range)
+            qvel = self.sim.cancel_angmom(q, qvel, self.task.joint_vel_noise(u))
         rows = self.sim.make_rows(qpos, qvel, clearance, min_foot_clearance=self.task.min_foot_clearance)
         self._bank_rows[i] = rows
         self._bank_obs[i] = S.build_state(*self.sim.rows_qpos_qvel(rows))
@@ -124,11 +128,20 @@ class PhaseCore:
             st[blowup] = np.nan_to_num(st[blowup], nan=0.0, posinf=0.0, neginf=0.0)
         self.steps += 1
         self.max_tilt = np.maximum(self.max_tilt, np.maximum(np.abs(st[:, S.ROLL]), np.abs(st[:, S.PITCH])))
-        terms = reward_terms(self.task.cfg, st, self.sim.kinematics(), action, self.prev_action)
+        kin = self.sim.kinematics()
+        terms = reward_terms(self.task.cfg, st, kin, action, self.prev_action)
         reward = total_reward(self.task.cfg, terms)
         foot_z = self.sim.foot_min_z()
         self.touched |= foot_z < self.params.env.foot_contact_eps
-        out = self.task.outcome(st, foot_z, self.sim.knee_z(), self.steps, self.max_tilt, self.touched)
+        out = self.task.outcome(
+            st,
+            foot_z,
+            self.sim.knee_z(),
+            self.steps,
+            self.max_tilt,
+            self.touched,
+            angmom_xy=np.linalg.norm(kin.angmom[:, :2], axis=1),
+        )
         reward = reward * (1.0 + out.bonus_steps)
         reward[blowup] = 0.0
         for k in terms:

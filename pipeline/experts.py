@@ -54,10 +54,27 @@ CURVE_FIELDS = (
 )
 
 
+#: init options added after experts were released: left out of the hash while at these values,
+#: so an expert trained before the option existed keeps its hash
+_HASH_OPTIONAL_INIT = {"joint_vel_noise_keeps_angmom": False}
+_HASH_OPTIONAL_PHASE = {
+    "end_bonus_angmom_cut": 0.0,
+    "end_bonus_angmom_free": 0.0,
+    "end_bonus_angmom_full": 1.5,
+}
+
+
 def params_hash(params: Params, phase: str) -> str:
     """Short hash of everything that defines an expert: env, its phase, PPO settings."""
+    ph = asdict(params.phase(phase))
+    for k, neutral in _HASH_OPTIONAL_INIT.items():
+        if ph["init"].get(k) == neutral:
+            del ph["init"][k]
+    for k, neutral in _HASH_OPTIONAL_PHASE.items():
+        if ph.get(k) == neutral:
+            del ph[k]
     blob = json.dumps(
-        {"env": asdict(params.env), "phase": asdict(params.phase(phase)), "ppo": asdict(params.train.ppo)},
+        {"env": asdict(params.env), "phase": ph, "ppo": asdict(params.train.ppo)},
         sort_keys=True,
         default=str,
     )

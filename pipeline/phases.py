@@ -9,7 +9,11 @@ Extension (``end_bonus``, push-off and flight): these episodes end at an event (
 and every step reward is positive, so a policy could earn more by delaying the event (standing on
 the ground; tucking the leg in the air until the knee hits the floor). At the event, the step reward
 is paid once more for every remaining step of the horizon, so the return is about ``max_steps x``
-the quality of the event, and delaying never pays.
+the quality of the event, and delaying never pays. With ``end_bonus_angmom_cut`` (push-off) that
+bonus shrinks linearly with the horizontal angular momentum at takeoff above ``end_bonus_angmom_free``,
+by at most that fraction (reached at ``end_bonus_angmom_full``; typical takeoffs go uncut, the tail
+pays): what
+the robot carries into the air it keeps to touchdown, and the landing pays for it.
 
 Extension (``success_bonus``, landing): a settled end of the window is paid ``success_bonus`` step
 rewards more; without it the landing expert learns to hop on (a stable one-legged gait that keeps
@@ -113,6 +117,10 @@ class PhaseTask:
         qvel[:, 6:12] = self._joint_vel_offset + x[:, 17:23]
         return qpos, qvel, x[:, 23]
 
+    def joint_vel_noise(self, u: np.ndarray) -> np.ndarray:
+        """The joint-speed noise part of ``sample_initial(u)``'s qvel, (n, 6) rad/s."""
+        return (self._lo + u * self._span)[:, 17:23]
+
     def _from_bank(self, u: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, None]:
         """A bank state (index from u[:, 0]) plus the noise draws, as exact qpos/qvel (base x, y = 0;
         base z from the top height, so no grounding)."""
@@ -152,6 +160,7 @@ class PhaseTask:
         steps: np.ndarray,
         max_tilt: np.ndarray,
         touched: np.ndarray | None = None,
+        angmom_xy: np.ndarray | None = None,
     ) -> PhaseOutcome:
         """Termination and success after a step.
 
@@ -162,6 +171,8 @@ class PhaseTask:
             steps: (N,) steps taken in the episode, including this one.
             max_tilt: (N,) largest max(|roll|, |pitch|) so far in the episode, rad.
             touched: (N,) the foot has touched the floor in this episode (landing's hop rule).
+            angmom_xy: (N,) |horizontal angular momentum| about the CoM, kg m^2/s (the end
+                bonus's ``end_bonus_angmom_cut``).
         """
         n = state.shape[0]
         fall = self.fallen(state, knee_z)
@@ -191,6 +202,10 @@ class PhaseTask:
             )
         if self.cfg.end_bonus:
             bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
+            if self.cfg.end_bonus_angmom_cut and angmom_xy is not None:
+                free, full = self.cfg.end_bonus_angmom_free, self.cfg.end_bonus_angmom_full
+                excess = np.clip((angmom_xy - free) / (full - free), 0.0, 1.0)
+                bonus *= 1.0 - self.cfg.end_bonus_angmom_cut * excess
         if self.cfg.success_bonus:
             bonus = bonus + np.where(success, self.cfg.success_bonus, 0.0)
         truncated = timeout & ~terminated

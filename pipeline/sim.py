@@ -73,6 +73,8 @@ class RobotBatch:
         self._sens = {n: m.sensor(n).adr[0] for n in ("foot_pos", "com", "top_pos", "angmom")}
         self._jnt_lo = m.jnt_range[1:, 0].copy()
         self._jnt_hi = m.jnt_range[1:, 1].copy()
+        #: (low (6,), high (6,)) joint ranges, rad
+        self.joint_range = (self._jnt_lo, self._jnt_hi)
         self._warn_seen = self._warning_count()
         b.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self._default_row = b.state[0].copy()
@@ -164,6 +166,33 @@ class RobotBatch:
         rows[:, self._qpos_cols] = q
         rows[:, self._qvel_cols] = qvel
         return rows
+
+    def angmom_of(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+        """Angular momentum about the CoM of states (qpos (n, 13), qvel (n, 12)), (n, 3) kg m^2/s,
+        computed on a scratch batch (these simulations are untouched)."""
+        scratch = self._scratch(qpos.shape[0])
+        scratch.qpos[:] = qpos
+        scratch.qvel[:] = qvel
+        scratch.batch.forward(stage=mujoco.mjtStage.mjSTAGE_VEL)
+        return scratch.kinematics().angmom.copy()
+
+    def cancel_angmom(self, qpos: np.ndarray, qvel: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """``qvel`` (n, 12) with its base angular velocity corrected so that the joint-speed part
+        ``dq`` (n, 6) of it adds no angular momentum about the CoM: the correction w solves
+        A w = -L(dq), with A (n, 3, 3) the momentum per unit base rate (L is linear in qvel)."""
+        n = qpos.shape[0]
+        dv = np.zeros((n, 12))
+        dv[:, 6:12] = dq
+        added = self.angmom_of(qpos, dv)
+        cols = []
+        for k in range(3):
+            e = np.zeros((n, 12))
+            e[:, 3 + k] = 1.0
+            cols.append(self.angmom_of(qpos, e))
+        a = np.stack(cols, axis=2)  # (n, 3, 3): column k = L per unit base rate k
+        out = qvel.copy()
+        out[:, 3:6] -= np.linalg.solve(a, added[..., None])[..., 0]
+        return out
 
     def rows_qpos_qvel(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The qpos (..., 13) and qvel (..., 12) parts of state rows."""

@@ -206,3 +206,55 @@ def test_landing_hop_rule_and_settle(params):
     assert out.success.tolist() == [False, True, True]
     early = task.outcome(st, foot, np.full(3, 0.5), steps - 1, np.zeros(3), touched)
     assert not early.success.any()
+
+
+def _with_init(params, phase, **init):
+    import dataclasses
+
+    cfg = params.phase(phase)
+    cfg = dataclasses.replace(cfg, init=dataclasses.replace(cfg.init, **init))
+    return dataclasses.replace(params, phases=dataclasses.replace(params.phases, **{phase: cfg}))
+
+
+def test_joint_speed_noise_can_keep_the_angular_momentum(params):
+    """With ``joint_vel_noise_keeps_angmom`` the joint-speed noise is internal motion: flight starts
+    carry the angular momentum of the takeoffs they come from (up to round-off), while the same
+    noise without it adds angular momentum; the joint speeds themselves are noisy either way."""
+    quiet = dict(joint_noise=0.0, base_angle_noise=0.0, base_ang_vel_noise=0.0, base_lin_vel_noise=0.0)
+
+    def starts(noise, keep):
+        p = _with_init(params, "flight", joint_vel_noise=noise, joint_vel_noise_keeps_angmom=keep, **quiet)
+        env = BatchedJumpEnv("flight", num_envs=32, params=p, seed=3)
+        obs = env.reset()
+        return obs, env.core.sim.kinematics().angmom.copy()
+
+    obs0, l0 = starts(0.0, False)
+    obs_k, l_k = starts(0.5, True)
+    obs_n, l_n = starts(0.5, False)
+    from pipeline import state as S
+
+    assert np.abs(obs_k[:, S.JOINT_VEL] - obs0[:, S.JOINT_VEL]).max() > 0.2
+    np.testing.assert_allclose(l_k, l0, atol=1e-8)
+    assert np.linalg.norm(l_n - l0, axis=1).mean() > 0.3
+
+
+def test_takeoff_bonus_shrinks_with_angular_momentum(params):
+    """``end_bonus_angmom_cut``: the takeoff bonus is cut linearly in |L_xy| above the free part,
+    by at most the cut."""
+    import dataclasses
+
+    from pipeline import state as S
+
+    def with_pushoff(**kw):
+        cfg = dataclasses.replace(params.phase("pushoff"), **kw)
+        return dataclasses.replace(params, phases=dataclasses.replace(params.phases, pushoff=cfg))
+
+    p = with_pushoff(end_bonus_angmom_cut=0.4, end_bonus_angmom_free=0.5, end_bonus_angmom_full=1.5)
+    task = PhaseTask("pushoff", p)
+    st = np.zeros((4, 22))
+    st[:, S.H], st[:, 3] = 1.9, 2.0  # moving up, foot off the floor: a takeoff
+    args = (st, np.full(4, 0.05), np.full(4, 0.5), np.full(4, 40), np.zeros(4))
+    out = task.outcome(*args, angmom_xy=np.array([0.4, 1.0, 1.5, 5.0]))
+    np.testing.assert_allclose(out.bonus_steps, 60 * np.array([1.0, 0.8, 0.6, 0.6]))
+    task0 = PhaseTask("pushoff", with_pushoff(end_bonus_angmom_cut=0.0, end_bonus_angmom_free=0.5))
+    np.testing.assert_allclose(task0.outcome(*args, angmom_xy=np.full(4, 5.0)).bonus_steps, 60.0)
