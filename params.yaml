@@ -33,11 +33,18 @@ phases:
     calm_spin: 50.0         # k_z of r_w: vertical angular momentum^2 (extension; no spinning takeoff)
     success_bonus: 0.0      # extra step rewards paid at a successful end (extension)
     heading_frame: false      # expert input: velocities in the heading frame, yaw removed (extension)
-    # takeoff bonus x (1 - cut clip((|L_xy| - free) / (full - free), 0, 1)) (extension; off: 0.4
-    # with free 0.6 lowers takeoff |L_xy| 0.69 -> 0.41 but only 80 % of apexes within 5 %, README)
+    # takeoff bonus x (1 - cut clip((|L_xy| - free) / (full - free), 0, 1)) (extension). Off while
+    # training from scratch (any cut spreads the apex, README); on in the fine-tune below
     end_bonus_angmom_cut: 0.0
     end_bonus_angmom_free: 0.0  # kg m^2/s
     end_bonus_angmom_full: 1.5  # kg m^2/s
+    finetune:               # then PPO goes on from the trained expert with the cut on (extension)
+      timesteps_smoke: 6400
+      timesteps_full: 2000000
+      end_bonus_angmom_cut: 0.4   # takeoff bonus x (1 - 0.4 min(|L_xy| / 1.5, 1))
+      end_bonus_angmom_free: 0.0
+      end_bonus_angmom_full: 1.5
+      omega: {v: 2.0, h: 10.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2}  # apex kernel twice as narrow
     omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2}
     weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2}
     init:
@@ -77,7 +84,7 @@ phases:
       base_lin_vel_noise: 0.05
       base_ang_vel_noise: 0.03
       joint_vel_noise: 0.15   # rad/s; 0.5 gave |L| 3x the takeoff's, more than any landing survives
-      joint_vel_noise_keeps_angmom: false  # true: internal motion, the base rate absorbs it (README)
+      joint_vel_noise_keeps_angmom: true  # internal motion: the base rate absorbs it (extension)
       joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]
@@ -111,7 +118,7 @@ phases:
       base_lin_vel_noise: 0.05
       base_ang_vel_noise: 0.03
       joint_vel_noise: 0.15   # rad/s; 0.5 gave |L| 3x the takeoff's, more than any landing survives
-      joint_vel_noise_keeps_angmom: false  # true: internal motion, the base rate absorbs it (README)
+      joint_vel_noise_keeps_angmom: true  # internal motion: the base rate absorbs it (extension)
       joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]

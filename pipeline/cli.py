@@ -181,6 +181,9 @@ def train_expert_cmd(
     out: Path | None = typer.Option(None, help="Expert folder (default models/experts/PHASE)."),
     profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
     timesteps: int = typer.Option(0, help="Override the profile's training timesteps (0: profile)."),
+    finetune_timesteps: int = typer.Option(
+        -1, help="Fine-tune timesteps after that, where the phase has a fine-tune (-1: profile; 0: none)."
+    ),
     seed: int | None = typer.Option(None, help="Seed (default: params seed)."),
     num_envs: int = typer.Option(0, help="Envs (0: params env.num_envs)."),
     checkpoint_every: int = typer.Option(0, help="Updates between checkpoints (0: params)."),
@@ -202,6 +205,7 @@ def train_expert_cmd(
     if checkpoint_every:
         p = dataclasses.replace(p, train=dataclasses.replace(p.train, checkpoint_every=checkpoint_every))
     total = timesteps or p.budget(phase, profile)
+    finetune = p.finetune_budget(phase, profile) if finetune_timesteps < 0 else finetune_timesteps
     out = out or Path("models/experts") / phase
     with Progress(
         TextColumn(f"[bold]{phase}[/]"),
@@ -212,7 +216,7 @@ def train_expert_cmd(
         TimeRemainingColumn(),
         console=console,
     ) as bar:
-        task = bar.add_task("train", total=total, info="")
+        task = bar.add_task("train", total=total + (finetune if p.phase(phase).finetune else 0), info="")
 
         def progress(steps: int, row: dict) -> None:
             bar.update(
@@ -226,6 +230,7 @@ def train_expert_cmd(
             p,
             out,
             total_timesteps=total,
+            finetune_timesteps=finetune,
             seed=p.seed if seed is None else seed,
             resume=resume,
             num_envs=num_envs or None,

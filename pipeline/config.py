@@ -96,6 +96,22 @@ class SettleConfig:
 
 
 @dataclass(frozen=True)
+class FinetuneConfig:
+    """Extension (a two-step curriculum): after its own budget, PPO continues the expert for
+    ``timesteps_<profile>`` more steps with these phase settings in place of the phase's own
+    (weights, normalisation statistics and the curve carry on). Push-off uses it for the takeoff
+    angular-momentum cut: trained with the cut from scratch, the apex spreads; switched on once
+    the expert jumps precisely, the apex stays precise."""
+
+    timesteps_smoke: int
+    timesteps_full: int
+    end_bonus_angmom_cut: float
+    end_bonus_angmom_free: float
+    end_bonus_angmom_full: float
+    omega: dict[str, float] | None = None  # kernel widths in place of the phase's (null: the same)
+
+
+@dataclass(frozen=True)
 class PhaseConfig:
     max_steps: int
     targets: Targets
@@ -116,6 +132,7 @@ class PhaseConfig:
     end_bonus_angmom_cut: float = 0.0
     end_bonus_angmom_free: float = 0.0  # kg m^2/s
     end_bonus_angmom_full: float = 1.5  # kg m^2/s
+    finetune: FinetuneConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -212,6 +229,41 @@ class Params:
         """The config of phase ``name`` (one of :data:`PHASES`)."""
         check_phase(name)
         return getattr(self.phases, name)
+
+    def finetune_budget(self, phase: str, profile: str | None = None) -> int:
+        """Fine-tune timesteps of ``phase`` after its budget (0: none), see :class:`FinetuneConfig`."""
+        ft = self.phase(phase).finetune
+        if ft is None:
+            return 0
+        prof = profile or self.profile
+        if prof not in ("smoke", "full"):
+            raise ConfigError(f"unknown profile {prof!r}; expected smoke or full")
+        return ft.timesteps_smoke if prof == "smoke" else ft.timesteps_full
+
+    def _with_phase(self, phase: str, cfg: PhaseConfig) -> Params:
+        return dataclasses.replace(self, phases=dataclasses.replace(self.phases, **{phase: cfg}))
+
+    def base_leg(self, phase: str) -> Params:
+        """These params without ``phase``'s fine-tune: what its first training leg runs on."""
+        return self._with_phase(phase, dataclasses.replace(self.phase(phase), finetune=None))
+
+    def finetune_leg(self, phase: str) -> Params:
+        """These params with ``phase``'s fine-tune settings in force (the fine-tune block kept, so
+        the expert's params hash names both legs). Unchanged when the phase has no fine-tune."""
+        cfg = self.phase(phase)
+        ft = cfg.finetune
+        if ft is None:
+            return self
+        return self._with_phase(
+            phase,
+            dataclasses.replace(
+                cfg,
+                end_bonus_angmom_cut=ft.end_bonus_angmom_cut,
+                end_bonus_angmom_free=ft.end_bonus_angmom_free,
+                end_bonus_angmom_full=ft.end_bonus_angmom_full,
+                omega=cfg.omega if ft.omega is None else ft.omega,
+            ),
+        )
 
 
 def check_phase(name: str) -> str:

@@ -61,6 +61,7 @@ _HASH_OPTIONAL_PHASE = {
     "end_bonus_angmom_cut": 0.0,
     "end_bonus_angmom_free": 0.0,
     "end_bonus_angmom_full": 1.5,
+    "finetune": None,
 }
 
 
@@ -223,11 +224,22 @@ def make_ppo(venv: Any, ppo: PPOConfig, seed: int) -> PPO:
 
 
 def stale_checkpoint(out_dir: Path, params: Params, phase: str) -> bool:
-    """True when ``out_dir/checkpoint`` exists but was made with other params."""
+    """True when ``out_dir/checkpoint`` exists but was made with other params (for an expert with a
+    fine-tune: other than those of its fine-tune leg)."""
     meta = out_dir / "checkpoint" / "meta.json"
     if not meta.exists():
         return False
-    return json.loads(meta.read_text()).get("params_hash") != params_hash(params, phase)
+    return json.loads(meta.read_text()).get("params_hash") != params_hash(params.finetune_leg(phase), phase)
+
+
+def _complete(out_dir: Path, params: Params, phase: str, total_timesteps: int) -> bool:
+    """``out_dir`` holds a finished expert of these params with at least ``total_timesteps``."""
+    meta = out_dir / "meta.json"
+    if not (out_dir / "model.zip").exists() or not meta.exists():
+        return False
+    m = json.loads(meta.read_text())
+    same = m.get("params_hash") == params_hash(params, phase)
+    return same and int(m.get("timesteps", 0)) >= total_timesteps
 
 
 class HeadingFrameObs(VecEnvWrapper):
@@ -265,6 +277,7 @@ def train_expert(
     out_dir: Path,
     *,
     total_timesteps: int,
+    finetune_timesteps: int = 0,
     seed: int = 0,
     resume: bool = False,
     num_envs: int | None = None,
@@ -273,11 +286,38 @@ def train_expert(
     """Train (or resume) the PPO expert of ``phase``; writes the expert folder ``out_dir``.
 
     With ``resume``, training continues from ``out_dir/checkpoint`` when it exists: the timestep
-    counter, curve and normalisation statistics carry on. Returns the meta dict.
+    counter, curve and normalisation statistics carry on. With ``finetune_timesteps`` > 0 and a
+    ``phases.<phase>.finetune`` block, the first ``total_timesteps`` train the base expert into
+    ``out_dir/base`` (kept; skipped on resume once complete) and PPO then continues from it for
+    ``finetune_timesteps`` with the fine-tune settings (env seed ``seed + 1``). Returns the meta dict.
     """
     check_phase(phase)
-    if total_timesteps <= 0:
+    if total_timesteps <= 0 or finetune_timesteps < 0:
         raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
+    if finetune_timesteps == 0 or params.phase(phase).finetune is None:
+        return _train_leg(phase, params, out_dir, total_timesteps, seed, resume, num_envs, progress, None)
+    base, base_dir = params.base_leg(phase), out_dir / "base"
+    if not (resume and _complete(base_dir, base, phase, total_timesteps)):
+        _train_leg(phase, base, base_dir, total_timesteps, seed, resume, num_envs, progress, None)
+    total = total_timesteps + finetune_timesteps
+    leg = params.finetune_leg(phase)
+    return _train_leg(phase, leg, out_dir, total, seed + 1, resume, num_envs, progress, base_dir)
+
+
+def _train_leg(
+    phase: str,
+    params: Params,
+    out_dir: Path,
+    total_timesteps: int,
+    seed: int,
+    resume: bool,
+    num_envs: int | None,
+    progress: Any,
+    init_from: Path | None,
+) -> dict[str, Any]:
+    """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
+    else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
+    counter), else from scratch."""
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -304,6 +344,17 @@ def train_expert(
         rows = read_curve(ckpt / "curve.csv")
         wall_offset = float(old.get("wall_s", 0.0))
         done = int(old["timesteps"])
+    elif init_from is not None:
+        old = json.loads((init_from / "meta.json").read_text())
+        if isinstance(venv, VecNormalize) and (init_from / "vecnormalize.pkl").exists():
+            stats = VecNormalize.load(str(init_from / "vecnormalize.pkl"), venv.venv)
+            venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
+        model = PPO.load(init_from / "model.zip", env=venv, device="cpu")
+        model.set_random_seed(seed)
+        rows = read_curve(init_from / "curve.csv")
+        wall_offset = float(old.get("wall_s", 0.0))
+        done = int(old["timesteps"])
+        meta["finetune_from_timesteps"] = done
     else:
         model = make_ppo(venv, ppo, seed)
         done = 0
@@ -320,7 +371,7 @@ def train_expert(
     )
     remaining = total_timesteps - done
     if remaining > 0:
-        model.learn(remaining, callback=cb, reset_num_timesteps=not resume or done == 0)
+        model.learn(remaining, callback=cb, reset_num_timesteps=done == 0)
     meta = {**meta, "timesteps": int(model.num_timesteps), "wall_s": round(cb.wall(), 2)}
 
     def write(d: Path) -> None:

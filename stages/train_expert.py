@@ -27,11 +27,14 @@ def main(phase: str, params_path: str = "params.yaml") -> None:
     # resume a killed `dvc repro` from its last checkpoint, unless the params changed since
     if stale_checkpoint(out, params, phase):
         shutil.rmtree(out / "checkpoint")
+    if stale_checkpoint(out / "base", params.base_leg(phase), phase):
+        shutil.rmtree(out / "base" / "checkpoint")
     meta = train_expert(
         phase,
         params,
         out,
         total_timesteps=params.budget(phase),
+        finetune_timesteps=params.finetune_budget(phase),
         seed=params.seed,
         resume=True,
         progress=progress,

@@ -141,3 +141,29 @@ def test_resume_after_kill_continues_the_step_counter(tmp_path, params_file):
     assert [int(r["update"]) for r in rows] == list(range(1, len(rows) + 1))
     steps = [int(r["timesteps"]) for r in rows]
     assert steps == sorted(steps) and steps[-1] == 96000 and len(rows) == 15
+
+
+def test_pushoff_finetune_continues_the_base_expert(tmp_path, params_file):
+    """Push-off's fine-tune: the base expert is trained and kept in OUT/base, then PPO goes on from
+    it with the fine-tune settings; the step counter and the curve continue, the hash names the
+    fine-tune leg, and the weights moved."""
+    from pipeline.config import load_params
+    from pipeline.experts import params_hash
+
+    out = tmp_path / "pushoff"
+    jump("train-expert", "pushoff", "--profile", "smoke", "--out", str(out), "--params", str(params_file))
+    p = load_params(params_file)
+    ft = p.finetune_budget("pushoff", "smoke")
+    assert ft > 0 and p.phase("pushoff").finetune.end_bonus_angmom_cut > 0
+    base = json.loads((out / "base" / "meta.json").read_text())
+    meta = json.loads((out / "meta.json").read_text())
+    assert base["timesteps"] == 12800 and meta["timesteps"] == 12800 + ft
+    assert meta["finetune_from_timesteps"] == base["timesteps"]
+    assert base["params_hash"] == params_hash(p.base_leg("pushoff"), "pushoff")
+    assert meta["params_hash"] == params_hash(p.finetune_leg("pushoff"), "pushoff") != base["params_hash"]
+    steps = [int(r["timesteps"]) for r in curve(out / "curve.csv")]
+    assert steps == sorted(steps) and steps[-1] == meta["timesteps"] and len(steps) == 3
+    w0 = load_expert(out / "base").model.policy.state_dict()
+    w1 = load_expert(out).model.policy.state_dict()
+    assert any(not np.allclose(w0[k].numpy(), w1[k].numpy()) for k in w0)
+    assert not (out / "checkpoint").exists() and not (out / "base" / "checkpoint").exists()

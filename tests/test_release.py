@@ -30,6 +30,13 @@ def test_pushoff_takes_off_upright_towards_the_apex(results):
     r = results["pushoff"]
     assert r["success_rate"] >= 0.95
     assert abs(r["apex_m_mean"] - 2.5) <= 0.05 * 2.5
+    assert r["apex_within_5pct_rate"] >= 0.95
+
+
+def test_pushoff_takes_off_without_much_angular_momentum(results):
+    """What the fine-tune's takeoff cut is for: the flight starts (takeoffs, plus noise that keeps
+    the angular momentum) carry well under the 0.69 kg m^2/s the push-off without it gave."""
+    assert results["flight"]["start_angmom_xy_mean"] <= 0.55
 
 
 def test_flight_stays_upright_and_lands_foot_first(results):
@@ -40,16 +47,16 @@ def test_flight_touches_down_with_the_com_over_the_foot(results):
     """What the landing inherits: a landing that starts with the CoM more than ~0.15 m beside the
     foot mostly fails (see the issue notes), so the flight expert's touchdowns must not drift."""
     r = results["flight"]
-    assert r["touchdown_com_foot_m_p90"] <= 0.22
-    assert r["touchdown_com_foot_m_mean"] <= 0.13
+    assert r["touchdown_com_foot_m_p90"] <= 0.18
+    assert r["touchdown_com_foot_m_mean"] <= 0.10
 
 
 def test_landing_does_not_regress(results):
-    """The experts issue asks >= 95 % settled; the released landing expert settles 86 % (it
+    """The experts issue asks >= 95 % settled; the released landing expert settles 89 % (it
     rebounds off the floor or is still moving at the end of the window, see the issue notes).
     Until it is fixed, guard what it does, and that the outcome breakdown covers every episode."""
     r = results["landing"]
-    assert r["settled_rate"] >= 0.8 and r["fall_rate"] <= 0.05
+    assert r["settled_rate"] >= 0.85 and r["fall_rate"] <= 0.05
     parts = (
         r["settled_rate"]
         + r["hop_rate"]
