@@ -94,10 +94,8 @@ class PhaseCore:
         episodes depend on its seed alone), grounded once, ready to write on reset."""
         u = self._rngs[i].random((INIT_BANK, PhaseTask.draws()))
         qpos, qvel, clearance = self.task.sample_initial(u)
-        if self.task.cfg.init.joint_vel_noise_keeps_angmom:
-            q = qpos.copy()
-            q[:, 7:13] = np.clip(q[:, 7:13], *self.sim.joint_range)
-            qvel = self.sim.cancel_angmom(q, qvel, self.task.joint_vel_noise(u))
+        if self.task.cfg.init.joint_vel_noise_keeps_angmom:  # at the joint angles make_rows will write
+            qvel = self.sim.cancel_angmom(self.sim.clip_joints(qpos), qvel, self.task.joint_vel_noise(u))
         rows = self.sim.make_rows(qpos, qvel, clearance, min_foot_clearance=self.task.min_foot_clearance)
         self._bank_rows[i] = rows
         self._bank_obs[i] = S.build_state(*self.sim.rows_qpos_qvel(rows))

@@ -292,8 +292,10 @@ def train_expert(
     ``finetune_timesteps`` with the fine-tune settings (env seed ``seed + 1``). Returns the meta dict.
     """
     check_phase(phase)
-    if total_timesteps <= 0 or finetune_timesteps < 0:
+    if total_timesteps <= 0:
         raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
+    if finetune_timesteps < 0:
+        raise JumpError(f"fine-tune timesteps must be >= 0, got {finetune_timesteps}")
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
         return _train_leg(phase, params, out_dir, total_timesteps, seed, resume, num_envs, progress, None)
     base, base_dir = params.base_leg(phase), out_dir / "base"

@@ -10,10 +10,9 @@ and every step reward is positive, so a policy could earn more by delaying the e
 the ground; tucking the leg in the air until the knee hits the floor). At the event, the step reward
 is paid once more for every remaining step of the horizon, so the return is about ``max_steps x``
 the quality of the event, and delaying never pays. With ``end_bonus_angmom_cut`` (push-off) that
-bonus shrinks linearly with the horizontal angular momentum at takeoff above ``end_bonus_angmom_free``,
-by at most that fraction (reached at ``end_bonus_angmom_full``; typical takeoffs go uncut, the tail
-pays): what
-the robot carries into the air it keeps to touchdown, and the landing pays for it.
+bonus shrinks linearly with the horizontal angular momentum at takeoff above
+``end_bonus_angmom_free``, by at most that fraction (reached at ``end_bonus_angmom_full``): what the
+robot carries into the air it keeps to touchdown, and the landing pays for it.
 
 Extension (``success_bonus``, landing): a settled end of the window is paid ``success_bonus`` step
 rewards more; without it the landing expert learns to hop on (a stable one-legged gait that keeps

@@ -73,8 +73,6 @@ class RobotBatch:
         self._sens = {n: m.sensor(n).adr[0] for n in ("foot_pos", "com", "top_pos", "angmom")}
         self._jnt_lo = m.jnt_range[1:, 0].copy()
         self._jnt_hi = m.jnt_range[1:, 1].copy()
-        #: (low (6,), high (6,)) joint ranges, rad
-        self.joint_range = (self._jnt_lo, self._jnt_hi)
         self._warn_seen = self._warning_count()
         b.reset(stage=mujoco.mjtStage.mjSTAGE_NONE)
         self._default_row = b.state[0].copy()
@@ -152,8 +150,7 @@ class RobotBatch:
         """
         n = qpos.shape[0]
         rows = np.repeat(self._default_row[None], n, axis=0)
-        q = qpos.copy()
-        q[:, 7:13] = np.clip(q[:, 7:13], self._jnt_lo, self._jnt_hi)
+        q = self.clip_joints(qpos)
         if foot_clearance is not None or min_foot_clearance is not None:
             scratch = self._scratch(n)
             scratch.qpos[:] = q
@@ -166,6 +163,12 @@ class RobotBatch:
         rows[:, self._qpos_cols] = q
         rows[:, self._qvel_cols] = qvel
         return rows
+
+    def clip_joints(self, qpos: np.ndarray) -> np.ndarray:
+        """A copy of ``qpos`` (n, 13) with the joint angles clipped to their ranges."""
+        q = qpos.copy()
+        q[:, 7:13] = np.clip(q[:, 7:13], self._jnt_lo, self._jnt_hi)
+        return q
 
     def angmom_of(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
         """Angular momentum about the CoM of states (qpos (n, 13), qvel (n, 12)), (n, 3) kg m^2/s,
