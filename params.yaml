@@ -119,6 +119,10 @@ phases:
       base_ang_vel_noise: 0.03
       joint_vel_noise: 0.15   # rad/s; 0.5 gave |L| 3x the takeoff's, more than any landing survives
       joint_vel_noise_keeps_angmom: true  # internal motion: the base rate absorbs it (extension)
+      # true: the flight expert flies from its own noisy training starts (touchdowns wider than the
+      # chain's: a robustness margin); false: from the push-off takeoffs exactly, as the chain does.
+      # Trained on false the landing settled 0.57 (README); eval-expert judges it on both (chain)
+      from_expert_noise: true
       joint_vel_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       vz: [0.0, 0.0]
       foot_clearance: [0.0, 0.0]

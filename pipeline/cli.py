@@ -260,12 +260,15 @@ def eval_expert_cmd(
     if not model.exists():
         raise JumpError(f"model not found: {model}")
     res = evaluate_expert(phase, model, p, episodes=episodes, seed=seed)
+    chain = res.get("chain")
     t = Table(title=f"{phase} expert, {episodes} episodes, seed {seed}")
     t.add_column("measure")
-    t.add_column("value", justify="right")
+    t.add_column("training starts" if chain else "value", justify="right")
+    if chain:
+        t.add_column("chain starts", justify="right")
     for k, v in res.items():
         if isinstance(v, float | int) and not isinstance(v, bool):
-            t.add_row(k, f"{v:.4g}")
+            t.add_row(k, f"{v:.4g}", *([f"{chain[k]:.4g}"] if chain and k in chain else []))
     console.print(t)
     if out:
         write_json(out, res)
@@ -283,11 +286,12 @@ def release_experts_cmd(
 ) -> None:
     """Copy the trained experts into the release folder with a model card and eval figures."""
     from pipeline.config import load_params
+    from pipeline.eval_expert import summary
     from pipeline.release import release_experts
 
     res = release_experts(src, dst, load_params(params), episodes=episodes, seed=seed)
-    for phase, r in res.items():
-        console.print(f"{phase}: success {r['success_rate']:.2f}")
+    for r in res.values():
+        console.print(summary(r))
     console.print(f"wrote {dst}/MODEL_CARD.md")
 
 

@@ -72,6 +72,12 @@ class InitConfig:
     is internal motion: the base angular velocity is corrected so that the robot's angular momentum
     about its CoM is what it was without that noise (in the air nothing the joints do changes it).
     ``base_ang_vel_noise`` still perturbs the angular momentum on purpose.
+
+    ``from_expert_noise`` (extension, landing) says where the previous expert flies from when it
+    makes the start states: true, from its own training starts (takeoffs plus the flight's
+    ``*_noise``: wider touchdowns than the chain ever hands over, a robustness margin); false, from
+    exactly the push-off expert's takeoffs, as in the composed chain. ``jump eval-expert landing``
+    reports both (the ``chain`` figures are the second).
     """
 
     squat: tuple[float, float]
@@ -86,6 +92,7 @@ class InitConfig:
     foot_clearance: tuple[float, float]
     from_expert: str | None = None
     joint_vel_noise_keeps_angmom: bool = False
+    from_expert_noise: bool = True
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,12 @@ What every phase inherits from the one before, at its start: ``start_angmom_xy_m
 (horizontal angular momentum about the CoM, kg m^2/s: conserved in the air, so what a takeoff
 carries the flight must absorb by swinging the leg or tilting the torso) and
 ``start_com_foot_m_mean`` / ``_p90`` (horizontal CoM-to-foot distance).
+
+Landing, twice: the top-level figures on its training starts (the flight expert flying from its
+own noisy training starts: touchdowns wider than the chain hands over), and ``chain``, the same
+figures on the touchdowns of the composed chain (the flight expert flying from exactly the push-off
+expert's takeoffs; ``init.from_expert_noise: false``), both plus the landing's own start noise. The
+experts issue's landing bar ("from the touchdown distribution") is judged on ``chain``.
 """
 
 from __future__ import annotations
@@ -33,7 +39,7 @@ from pipeline import state as S
 from pipeline.config import Params, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
-from pipeline.experts import load_expert
+from pipeline.experts import PREVIOUS_PHASE, Expert, handover_params, load_expert
 from pipeline.rewards import ballistic_apex
 
 #: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
@@ -52,12 +58,27 @@ def evaluate_expert(
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     expert = load_expert(model)
-    env = BatchedJumpEnv(phase, num_envs=episodes, params=params, seed=seed)
+    out = {"phase": phase, "model": str(model), "episodes": episodes, "seed": seed}
+    out.update(_figures(phase, expert, params, episodes, seed))
+    chain = handover_params(params, phase, from_expert_noise=False) if phase in PREVIOUS_PHASE else params
+    if chain is not params:
+        out["chain"] = _figures(phase, expert, chain, episodes, seed)
+    return out
+
+
+def summary(r: dict[str, Any]) -> str:
+    """One line of an :func:`evaluate_expert` result: success, and from the chain's handover."""
+    chain = f", from the chain's handover {r['chain']['success_rate']:.2f}" if "chain" in r else ""
+    return f"{r['phase']}: success {r['success_rate']:.2f}{chain}"
+
+
+def _figures(phase: str, expert: Expert, params: Params, n: int, seed: int) -> dict[str, Any]:
+    """The figures of ``n`` episodes of ``phase`` (one per env) under ``params``."""
+    env = BatchedJumpEnv(phase, num_envs=n, params=params, seed=seed)
     obs = env.reset()
     kin0 = env.core.sim.kinematics()
     start_l = np.linalg.norm(kin0.angmom[:, :2], axis=1)
     start_cf = np.linalg.norm(kin0.com_foot_xy(), axis=1)
-    n = episodes
     active = np.ones(n, bool)
     max_roll = np.abs(obs[:, S.ROLL]).astype(float)
     max_pitch = np.abs(obs[:, S.PITCH]).astype(float)
@@ -86,10 +107,6 @@ def evaluate_expert(
             com_foot[i] = info["com_foot_m"]
         active &= ~done
     out: dict[str, Any] = {
-        "phase": phase,
-        "model": str(model),
-        "episodes": n,
-        "seed": seed,
         "success_rate": float(rec["success"].mean()),
         "fall_rate": float(rec["fall"].mean()),
         "blowups": int(rec["blowup"].sum()),

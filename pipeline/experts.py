@@ -17,7 +17,7 @@ import hashlib
 import json
 import shutil
 import time
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +56,7 @@ CURVE_FIELDS = (
 
 #: init options added after experts were released: left out of the hash while at these values,
 #: so an expert trained before the option existed keeps its hash
-_HASH_OPTIONAL_INIT = {"joint_vel_noise_keeps_angmom": False}
+_HASH_OPTIONAL_INIT = {"joint_vel_noise_keeps_angmom": False, "from_expert_noise": True}
 _HASH_OPTIONAL_PHASE = {
     "end_bonus_angmom_cut": 0.0,
     "end_bonus_angmom_free": 0.0,
@@ -397,15 +397,42 @@ PREVIOUS_PHASE = {"flight": "pushoff", "landing": "flight"}
 _HANDOVER_CACHE: dict[tuple, np.ndarray] = {}
 
 
+_NOISE_KEYS = (
+    "joint_noise",
+    "base_angle_noise",
+    "base_lin_vel_noise",
+    "base_ang_vel_noise",
+    "joint_vel_noise",
+)
+
+
+def handover_params(params: Params, phase: str, *, from_expert_noise: bool | None = None) -> Params:
+    """The params the previous phase's expert runs under when it makes ``phase``'s start states:
+    ``params`` itself, or with ``phases.<phase>.init.from_expert_noise`` false, the previous phase's
+    start noise set to 0 where that phase itself starts from handover states (landing: the flight
+    then starts exactly from the push-off expert's takeoffs, as in the composed chain). Push-off's
+    randomised crouches are the root of the chain and keep their noise. ``from_expert_noise``, when
+    given, overrides the params' flag (the evaluation's chain figures)."""
+    prev = PREVIOUS_PHASE[phase]
+    cfg = params.phase(prev)
+    noise = params.phase(phase).init.from_expert_noise if from_expert_noise is None else from_expert_noise
+    if noise or not cfg.init.from_expert:
+        return params
+    init = replace(cfg.init, **{k: 0.0 for k in _NOISE_KEYS})
+    return replace(params, phases=replace(params.phases, **{prev: replace(cfg, init=init)}))
+
+
 def handover_states(
     expert_dir: str | Path, phase: str, params: Params, *, n: int = 1000, seed: int = 12345
 ) -> np.ndarray:
     """States (m, 22) in which the previous phase's expert hands over to ``phase``: for flight, the
     push-off expert's successful takeoffs; for landing, the flight expert's states when the 2 -> 3
     guard fires (descending below ``transitions.landing_prep_height``, no fall). Deterministic for a
-    seed; run on its own start distribution with n envs."""
+    seed; run with n envs on its own start distribution, without that phase's start noise when
+    ``init.from_expert_noise`` is false (see :func:`handover_params`)."""
     if phase not in PREVIOUS_PHASE:
         raise JumpError(f"phase {phase!r} has no previous phase to start from")
+    params = handover_params(params, phase)
     key = (str(Path(expert_dir).resolve()), phase, n, seed, params_hash(params, PREVIOUS_PHASE[phase]))
     if key in _HANDOVER_CACHE:
         return _HANDOVER_CACHE[key]

@@ -16,7 +16,10 @@ FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv")
 BARS = {
     "pushoff": "takeoff upright (<10 deg) in >= 95 %, ballistic apex of the top within +-5 % of 2.5 m",
     "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first",
-    "landing": ">= 95 % settle (no fall, |v| < 0.3 m/s, tilt < 10 deg) at the end of the 1 s window",
+    "landing": (
+        ">= 95 % settle (no fall, |v| < 0.3 m/s, tilt < 10 deg) at the end of the 1 s window, from the"
+        " chain's touchdowns"
+    ),
 }
 KEYS = {
     "pushoff": ("success_rate", "takeoff_rate", "apex_m_mean", "apex_m_std", "apex_within_5pct_rate"),
@@ -45,11 +48,12 @@ KEYS = {
 
 
 def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
-    """The experts issue's bar for ``phase`` on an eval-expert result."""
+    """The experts issue's bar for ``phase`` on an eval-expert result (landing: on its ``chain``
+    figures, the touchdowns the composed chain hands over, when the result has them)."""
     if phase == "pushoff":
         target = params.phase("pushoff").targets.top_height
         return r["success_rate"] >= 0.95 and abs(r["apex_m_mean"] - target) <= 0.05 * target
-    return r["success_rate"] >= 0.95
+    return r.get("chain", r)["success_rate"] >= 0.95
 
 
 def release_experts(
@@ -93,6 +97,9 @@ def release_experts(
         r = results[phase]
         ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
         figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
+        if "chain" in r:
+            chain = ", ".join(f"{k} {r['chain'][k]:.4g}" for k in KEYS[phase])
+            figures = f"from the chain's touchdowns: {chain}; from the training starts: {figures}"
         lines.append(f"- **{phase}** ({ok}: {BARS[phase]}): {figures}")
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
     return results

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from pipeline.cli import write_json
 from pipeline.config import PHASES, load_params
-from pipeline.eval_expert import evaluate_expert
+from pipeline.eval_expert import evaluate_expert, summary
 
 
 def main(
@@ -18,7 +18,7 @@ def main(
     for phase in PHASES:
         r = evaluate_expert(phase, Path(models) / phase, params, episodes=100, seed=params.seed)
         res[phase] = r
-        print(f"{phase}: success {r['success_rate']:.2f}", flush=True)
+        print(summary(r), flush=True)
     write_json(Path(out), res)
 
 

@@ -258,3 +258,31 @@ def test_takeoff_bonus_shrinks_with_angular_momentum(params):
     np.testing.assert_allclose(out.bonus_steps, 60 * np.array([1.0, 0.8, 0.6, 0.6]))
     task0 = PhaseTask("pushoff", with_pushoff(end_bonus_angmom_cut=0.0, end_bonus_angmom_free=0.5))
     np.testing.assert_allclose(task0.outcome(*args, angmom_xy=np.full(4, 5.0)).bonus_steps, 60.0)
+
+
+@pytest.mark.parametrize("noise", [True, False])
+def test_landing_bank_comes_from_the_chain_or_the_flight_training_starts(params, noise):
+    """``from_expert_noise: false`` (landing): the flight expert that makes the landing's start
+    states flies from exactly the push-off expert's takeoffs, as in the composed chain; true: from
+    the flight's own noisy training starts. The landing bank differs between the two."""
+    from pipeline import state as S
+    from pipeline.experts import handover_params, handover_states
+
+    p = _with_init(params, "landing", from_expert_noise=noise)
+    hp = handover_params(p, "landing")
+    assert (hp is p) == noise
+    # compared on the speeds, angles and rates: a start's joint angles are clipped to their ranges
+    # and its toe lifted to the takeoff clearance, noise or not
+    cols = np.r_[S.LIN_VEL, S.RPY, S.ANG_VEL, S.JOINT_VEL]
+    takeoffs = handover_states(p.phases.flight.init.from_expert, "flight", p)[:, cols]
+    starts = BatchedJumpEnv("flight", num_envs=24, params=hp, seed=5).reset()[:, cols]
+    nearest = np.abs(starts[:, None, :] - takeoffs[None]).max(-1).min(1)  # (24,) to the closest takeoff
+    if noise:
+        assert (nearest > 1e-3).all()
+    else:
+        assert nearest.max() < 1e-6
+        src = p.phases.landing.init.from_expert
+        chain = handover_states(src, "landing", p)
+        noisy = handover_states(src, "landing", _with_init(p, "landing", from_expert_noise=True))
+        assert chain.shape[1] == S.STATE_DIM
+        assert chain.shape != noisy.shape or not np.allclose(chain, noisy)
