@@ -157,7 +157,7 @@ train:
   checkpoint_every: 10      # updates between checkpoints (resume point)
   timesteps:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}
-    full: {pushoff: 3000000, flight: 4000000, landing: 16000000}
+    full: {pushoff: 3000000, flight: 4000000, landing: 12000000}
 
 # Transition manager (paper Eq. 6, read as guards; see pipeline/transitions.py) and windows.
 transitions:

@@ -64,7 +64,7 @@ def test_landing_settles_from_the_chains_touchdowns(results):
 @pytest.mark.parametrize("which", ["training", "chain"])
 def test_landing_outcomes_cover_every_episode(results, which):
     """On the wider training starts (touchdowns from the flight's noisy training starts) it settles
-    89 %; guard that, and that the outcome breakdown covers every episode."""
+    90 %; guard that, and that the outcome breakdown covers every episode."""
     r = results["landing"] if which == "training" else results["landing"]["chain"]
     assert r["settled_rate"] >= 0.85 and r["fall_rate"] <= 0.05
     parts = (
