@@ -12,7 +12,7 @@ import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import yaml
 
@@ -80,6 +80,15 @@ class InitConfig:
     reports both (the ``chain`` figures are the second).
     """
 
+    #: the symmetric noise ranges (rad, m/s, rad/s) added to a start
+    NOISE_FIELDS: ClassVar[tuple[str, ...]] = (
+        "joint_noise",
+        "base_angle_noise",
+        "base_lin_vel_noise",
+        "base_ang_vel_noise",
+        "joint_vel_noise",
+    )
+
     squat: tuple[float, float]
     joint_offset: tuple[float, ...]
     joint_noise: float
@@ -93,6 +102,10 @@ class InitConfig:
     from_expert: str | None = None
     joint_vel_noise_keeps_angmom: bool = False
     from_expert_noise: bool = True
+
+    def without_noise(self) -> InitConfig:
+        """The same starts with every ``*_noise`` range set to 0."""
+        return dataclasses.replace(self, **dict.fromkeys(self.NOISE_FIELDS, 0.0))
 
 
 @dataclass(frozen=True)

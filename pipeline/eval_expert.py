@@ -60,9 +60,10 @@ def evaluate_expert(
     expert = load_expert(model)
     out = {"phase": phase, "model": str(model), "episodes": episodes, "seed": seed}
     out.update(_figures(phase, expert, params, episodes, seed))
-    chain = handover_params(params, phase, from_expert_noise=False) if phase in PREVIOUS_PHASE else params
-    if chain is not params:
-        out["chain"] = _figures(phase, expert, chain, episodes, seed)
+    if phase in PREVIOUS_PHASE and params.phase(phase).init.from_expert_noise:  # else already the chain's
+        chain = handover_params(params, phase, from_expert_noise=False)
+        if chain is not params:
+            out["chain"] = _figures(phase, expert, chain, episodes, seed)
     return out
 
 

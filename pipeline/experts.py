@@ -397,15 +397,6 @@ PREVIOUS_PHASE = {"flight": "pushoff", "landing": "flight"}
 _HANDOVER_CACHE: dict[tuple, np.ndarray] = {}
 
 
-_NOISE_KEYS = (
-    "joint_noise",
-    "base_angle_noise",
-    "base_lin_vel_noise",
-    "base_ang_vel_noise",
-    "joint_vel_noise",
-)
-
-
 def handover_params(params: Params, phase: str, *, from_expert_noise: bool | None = None) -> Params:
     """The params the previous phase's expert runs under when it makes ``phase``'s start states:
     ``params`` itself, or with ``phases.<phase>.init.from_expert_noise`` false, the previous phase's
@@ -418,8 +409,9 @@ def handover_params(params: Params, phase: str, *, from_expert_noise: bool | Non
     noise = params.phase(phase).init.from_expert_noise if from_expert_noise is None else from_expert_noise
     if noise or not cfg.init.from_expert:
         return params
-    init = replace(cfg.init, **{k: 0.0 for k in _NOISE_KEYS})
-    return replace(params, phases=replace(params.phases, **{prev: replace(cfg, init=init)}))
+    return replace(
+        params, phases=replace(params.phases, **{prev: replace(cfg, init=cfg.init.without_noise())})
+    )
 
 
 def handover_states(
