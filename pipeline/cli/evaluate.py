@@ -1,0 +1,90 @@
+"""``jump rollout|evaluate``: the composed controller."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from pipeline.cli import PARAMS_OPT, app, console, user_errors, write_json
+from pipeline.errors import JumpError
+
+
+@app.command("rollout")
+@user_errors
+def rollout_cmd(
+    controller: Path = typer.Option(Path("models/release"), help="Folder with pushoff/, flight/, landing/."),
+    envs: int = typer.Option(4, help="Envs rolled out."),
+    seconds: float = typer.Option(5.0, help="Simulated seconds (two jumps take about 4 s)."),
+    seed: int = typer.Option(0, help="Seed of the start states."),
+    disturb: str = typer.Option("none", help="none or table2."),
+    out: Path = typer.Option(Path("reports/rollout.npz"), help="Trajectory file (npz)."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Run the composed controller (hard switching) and save its trajectory for plots."""
+    import numpy as np
+
+    from pipeline.composed import ComposedController
+    from pipeline.config import load_params
+    from pipeline.harvest import load_experts
+
+    p = load_params(params)
+    if envs <= 0 or seconds <= 0:
+        raise JumpError("--envs and --seconds must be > 0")
+    ctl = ComposedController(load_experts(controller), p, num_envs=envs, seed=seed, disturb=disturb)
+    keys = (
+        "state",
+        "phase",
+        "a_select",
+        "a_final",
+        "a_trans",
+        "active",
+        "win_open",
+        "top",
+        "foot",
+        "fall",
+    )
+    rec: dict[str, list] = {k: [] for k in keys}
+    switches = []
+    for t in range(int(round(seconds / p.env.control_dt))):
+        r = ctl.step()
+        for k in keys:
+            rec[k].append(getattr(r, k))
+        for i in np.flatnonzero(r.switched >= 0):
+            switches.append((t, int(i), int(r.switched[i])))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".tmp.npz")
+    np.savez_compressed(
+        tmp,
+        dt=p.env.control_dt,
+        switches=np.array(switches).reshape(-1, 3),
+        **{k: np.stack(v) for k, v in rec.items()},
+    )
+    tmp.replace(out)
+    console.print(f"{len(switches)} switches, {int(np.stack(rec['fall']).any(0).sum())} falls -> {out}")
+
+
+@app.command("evaluate")
+@user_errors
+def evaluate_cmd(
+    controller: Path = typer.Option(Path("models/release"), help="Folder with pushoff/, flight/, landing/."),
+    variant: str = typer.Option("hard", help="Controller variant: hard (no corrector)."),
+    disturb: str = typer.Option("none", help="none or table2 (the paper's initial-state errors)."),
+    episodes: int = typer.Option(100, help="Envs, one jump cycle each."),
+    seed: int = typer.Option(0, help="Seed of the start states (same for every variant)."),
+    out: Path | None = typer.Option(None, help="Write the JSON cell here."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Run the composed controller through a full jump cycle 1 -> 2 -> 3 -> 1 and report."""
+    from pipeline.config import load_params
+    from pipeline.evaluate import evaluate
+
+    if episodes <= 0:
+        raise JumpError(f"--episodes must be > 0, got {episodes}")
+    res = evaluate(
+        controller, load_params(params), variant=variant, disturb=disturb, episodes=episodes, seed=seed
+    )
+    console.print_json(json.dumps(res))
+    if out:
+        write_json(out, res)

@@ -1,0 +1,132 @@
+"""``jump train-expert|eval-expert|release-experts``: the phase experts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.table import Table
+
+from pipeline.cli import PARAMS_OPT, app, console, user_errors, write_json
+from pipeline.errors import JumpError
+
+
+@app.command("train-expert")
+@user_errors
+def train_expert_cmd(
+    phase: str = typer.Argument(..., help="pushoff, flight or landing."),
+    out: Path | None = typer.Option(None, help="Expert folder (default models/experts/PHASE)."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    timesteps: int = typer.Option(0, help="Override the profile's training timesteps (0: profile)."),
+    finetune_timesteps: int = typer.Option(
+        -1, help="Fine-tune timesteps after that, where the phase has a fine-tune (-1: profile; 0: none)."
+    ),
+    seed: int | None = typer.Option(None, help="Seed (default: params seed)."),
+    num_envs: int = typer.Option(0, help="Envs (0: params env.num_envs)."),
+    checkpoint_every: int = typer.Option(0, help="Updates between checkpoints (0: params)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint if it exists."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Train one phase expert with SB3 PPO on the batched env (checkpoints, resumable, curves)."""
+    import dataclasses
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from pipeline.config import check_phase, load_params
+    from pipeline.experts import train_expert
+
+    p = load_params(params)
+    check_phase(phase)
+    if checkpoint_every < 0 or timesteps < 0 or num_envs < 0:
+        raise JumpError("--timesteps, --num-envs and --checkpoint-every must be >= 0")
+    if checkpoint_every:
+        p = dataclasses.replace(p, train=dataclasses.replace(p.train, checkpoint_every=checkpoint_every))
+    total = timesteps or p.budget(phase, profile)
+    finetune = p.finetune_budget(phase, profile) if finetune_timesteps < 0 else finetune_timesteps
+    out = out or Path("models/experts") / phase
+    with Progress(
+        TextColumn(f"[bold]{phase}[/]"),
+        BarColumn(),
+        TextColumn("{task.completed:,.0f}/{task.total:,.0f} steps"),
+        TextColumn("{task.fields[info]}"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+    ) as bar:
+        task = bar.add_task("train", total=total + (finetune if p.phase(phase).finetune else 0), info="")
+
+        def progress(steps: int, row: dict) -> None:
+            bar.update(
+                task,
+                completed=steps,
+                info=f"R {row['reward_mean']:.3f} succ {row['success_rate']:.2f} {row['sps']:,.0f} sps",
+            )
+
+        meta = train_expert(
+            phase,
+            p,
+            out,
+            total_timesteps=total,
+            finetune_timesteps=finetune,
+            seed=p.seed if seed is None else seed,
+            resume=resume,
+            num_envs=num_envs or None,
+            progress=progress,
+        )
+    console.print(
+        f"{phase}: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s "
+        f"({meta['timesteps'] / max(meta['wall_s'], 1e-9):,.0f} steps/s) -> {out}"
+    )
+
+
+@app.command("eval-expert")
+@user_errors
+def eval_expert_cmd(
+    phase: str = typer.Argument(..., help="pushoff, flight or landing."),
+    model: Path = typer.Option(..., help="Expert folder (or its model.zip)."),
+    episodes: int = typer.Option(100, help="Episodes (one env each)."),
+    seed: int = typer.Option(0, help="Seed of the initial states."),
+    out: Path | None = typer.Option(None, help="Write the figures as JSON here."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Judge one expert on its own phase's initial-state distribution."""
+    from pipeline.config import load_params
+    from pipeline.eval_expert import evaluate_expert
+
+    p = load_params(params)
+    if not model.exists():
+        raise JumpError(f"model not found: {model}")
+    res = evaluate_expert(phase, model, p, episodes=episodes, seed=seed)
+    chain = res.get("chain")
+    t = Table(title=f"{phase} expert, {episodes} episodes, seed {seed}")
+    t.add_column("measure")
+    t.add_column("training starts" if chain else "value", justify="right")
+    if chain:
+        t.add_column("chain starts", justify="right")
+    for k, v in res.items():
+        if isinstance(v, float | int) and not isinstance(v, bool):
+            t.add_row(k, f"{v:.4g}", *([f"{chain[k]:.4g}"] if chain and k in chain else []))
+    console.print(t)
+    if out:
+        write_json(out, res)
+        console.print(f"wrote {out}")
+
+
+@app.command("release-experts")
+@user_errors
+def release_experts_cmd(
+    src: Path = typer.Option(Path("models/experts"), help="Trained experts (one folder per phase)."),
+    dst: Path = typer.Option(Path("models/release"), help="Release folder (tracked in git)."),
+    episodes: int = typer.Option(100, help="Evaluation episodes per phase."),
+    seed: int = typer.Option(0, help="Evaluation seed."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Copy the trained experts into the release folder with a model card and eval figures."""
+    from pipeline.config import load_params
+    from pipeline.eval_expert import summary
+    from pipeline.release import release_experts
+
+    res = release_experts(src, dst, load_params(params), episodes=episodes, seed=seed)
+    for r in res.values():
+        console.print(summary(r))
+    console.print(f"wrote {dst}/MODEL_CARD.md")
