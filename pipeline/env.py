@@ -15,6 +15,7 @@ in [-1, 1] scaled by the motor gears to joint torques. ``infos`` carry each rewa
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -23,6 +24,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
 from pipeline import state as S
+from pipeline.banks import load_bank, release_bank
 from pipeline.config import REWARD_TERMS, Params, load_params
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
@@ -58,13 +60,17 @@ class PhaseCore:
         params: Params | None = None,
         seed: int | None = 0,
         nthread: int | None = None,
+        start_bank: np.ndarray | str | Path | None = None,
     ) -> None:
         self.params = params or load_params()
         self.task = PhaseTask(phase, self.params)
-        if self.task.cfg.init.from_expert:
-            from pipeline.experts import handover_states
-
-            self.task.bank = handover_states(self.task.cfg.init.from_expert, phase, self.params)
+        if self.task.cfg.init.from_expert:  # starts from hand-over states: the given or released bank
+            if start_bank is None:
+                self.task.bank = release_bank(phase).states
+            elif isinstance(start_bank, str | Path):
+                self.task.bank = load_bank(start_bank).states
+            else:
+                self.task.bank = np.asarray(start_bank, np.float64)
         env = self.params.env
         self.sim = RobotBatch(
             num_envs=num_envs,
@@ -216,6 +222,8 @@ class BatchedJumpEnv(VecEnv):
         params: validated params (default: ``params.yaml`` in the working directory).
         seed: base seed; env i uses ``seed + i``.
         nthread: MuJoCo batch threads (default ``params.env.nthread``).
+        start_bank: flight / landing: the hand-over states to start from, (m, 22) (default: the
+            released expert's bank, :mod:`pipeline.banks`).
     """
 
     def __init__(
@@ -226,10 +234,13 @@ class BatchedJumpEnv(VecEnv):
         params: Params | None = None,
         seed: int | None = 0,
         nthread: int | None = None,
+        start_bank: np.ndarray | str | Path | None = None,
     ) -> None:
         params = params or load_params()
         n = params.env.num_envs if num_envs is None else num_envs
-        self.core = PhaseCore(phase, num_envs=n, params=params, seed=seed, nthread=nthread)
+        self.core = PhaseCore(
+            phase, num_envs=n, params=params, seed=seed, nthread=nthread, start_bank=start_bank
+        )
         self.phase = phase
         self.render_mode = None
         super().__init__(n, OBS_SPACE, ACT_SPACE)
@@ -322,7 +333,9 @@ class OneLegJumpEnv(gym.Env):
     """Single-env gymnasium version (``gym.make("OneLegJump-v0", phase="flight")``).
 
     Exposes ``.model`` (MjModel) and ``.data`` (a fresh copy of the MjData) like gymnasium's
-    MuJoCo envs. ``params`` may be a :class:`Params` or a path to a params YAML file.
+    MuJoCo envs. ``params`` may be a :class:`Params` or a path to a params YAML file; flight and
+    landing start from ``start_bank`` (states, an expert folder or a bank file; default the released
+    expert's bank).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
@@ -332,10 +345,11 @@ class OneLegJumpEnv(gym.Env):
         phase: str = "pushoff",
         params: Params | str | None = None,
         render_mode: str | None = None,
+        start_bank: np.ndarray | str | None = None,
     ) -> None:
         if isinstance(params, str):
             params = load_params(params)
-        self.core = PhaseCore(phase, num_envs=1, params=params, seed=None, nthread=0)
+        self.core = PhaseCore(phase, num_envs=1, params=params, seed=None, nthread=0, start_bank=start_bank)
         self.phase = phase
         self.observation_space = OBS_SPACE
         self.action_space = ACT_SPACE

@@ -25,7 +25,9 @@ Landing, twice: the top-level figures on its training starts (the flight expert 
 own noisy training starts: touchdowns wider than the chain hands over), and ``chain``, the same
 figures on the touchdowns of the composed chain (the flight expert flying from exactly the push-off
 expert's takeoffs; ``init.from_expert_noise: false``), both plus the landing's own start noise. The
-experts issue's landing bar ("from the touchdown distribution") is judged on ``chain``.
+experts issue's landing bar ("from the touchdown distribution") is judged on ``chain``. Both start
+sets come from the bank file beside the expert (``start_bank.npz``, :mod:`pipeline.banks`), so
+judging an expert needs no upstream policy.
 """
 
 from __future__ import annotations
@@ -36,10 +38,11 @@ from typing import Any
 import numpy as np
 
 from pipeline import state as S
+from pipeline.banks import PREVIOUS_PHASE, load_bank
 from pipeline.config import Params, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
-from pipeline.experts import PREVIOUS_PHASE, Expert, handover_params, load_expert
+from pipeline.experts import Expert, load_expert
 from pipeline.rewards import ballistic_apex
 
 #: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
@@ -58,12 +61,13 @@ def evaluate_expert(
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     expert = load_expert(model)
+    if expert.phase and expert.phase != phase:
+        raise JumpError(f"{model} holds a {expert.phase} expert, not a {phase} one")
     out = {"phase": phase, "model": str(model), "episodes": episodes, "seed": seed}
-    out.update(_figures(phase, expert, params, episodes, seed))
-    if phase in PREVIOUS_PHASE and params.phase(phase).init.from_expert_noise:  # else already the chain's
-        chain = handover_params(params, phase, from_expert_noise=False)
-        if chain is not params:
-            out["chain"] = _figures(phase, expert, chain, episodes, seed)
+    bank = load_bank(model) if phase in PREVIOUS_PHASE else None
+    out.update(_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
+    if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
+        out["chain"] = _figures(phase, expert, params, episodes, seed, bank.chain_states)
     return out
 
 
@@ -73,9 +77,11 @@ def summary(r: dict[str, Any]) -> str:
     return f"{r['phase']}: success {r['success_rate']:.2f}{chain}"
 
 
-def _figures(phase: str, expert: Expert, params: Params, n: int, seed: int) -> dict[str, Any]:
-    """The figures of ``n`` episodes of ``phase`` (one per env) under ``params``."""
-    env = BatchedJumpEnv(phase, num_envs=n, params=params, seed=seed)
+def _figures(
+    phase: str, expert: Expert, params: Params, n: int, seed: int, bank: np.ndarray | None
+) -> dict[str, Any]:
+    """The figures of ``n`` episodes of ``phase`` (one per env) under ``params``, from ``bank``."""
+    env = BatchedJumpEnv(phase, num_envs=n, params=params, seed=seed, start_bank=bank)
     obs = env.reset()
     kin0 = env.core.sim.kinematics()
     start_l = np.linalg.norm(kin0.angmom[:, :2], axis=1)

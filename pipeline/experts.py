@@ -5,8 +5,11 @@ An expert folder holds::
 
     model.zip         SB3 PPO
     vecnormalize.pkl  observation statistics (when params train.ppo.norm_obs)
-    meta.json         phase, timesteps, wall time, params hash, seed
+    meta.json         phase, timesteps, params hash, seed
     curve.csv         one row per PPO update (see :class:`CurveLogger`)
+    start_bank.npz    flight / landing: the hand-over states it was trained from (pipeline/banks.py)
+    timing.json       wall time and steps/s (.dvcignore'd: a rerun with the same seed writes the
+                      same bytes in every other file, so DVC tells a real change from a clock)
     checkpoint/       the latest resume point (same files), while training
 """
 
@@ -14,10 +17,12 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import json
 import shutil
 import time
-from dataclasses import asdict, replace
+import zipfile
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +33,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from pipeline import state as S
+from pipeline.banks import PREVIOUS_PHASE, make_bank
 from pipeline.config import REWARD_TERMS, Params, PPOConfig, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
@@ -35,8 +41,6 @@ from pipeline.errors import JumpError
 CURVE_FIELDS = (
     "update",
     "timesteps",
-    "wall_s",
-    "sps",
     "reward_mean",
     "reward_norm",
     "reward/v",
@@ -165,19 +169,59 @@ class CurveLogger(BaseCallback):
             self.save_checkpoint()
 
     def save_checkpoint(self) -> None:
-        meta = {**self.meta, "timesteps": self.num_timesteps, "wall_s": self.wall()}
+        meta = {**self.meta, "timesteps": self.num_timesteps}
         _atomic_dir_write(
-            self.out_dir / "checkpoint", lambda d: save_expert_files(d, self.model, meta, self.rows)
+            self.out_dir / "checkpoint",
+            lambda d: save_expert_files(d, self.model, meta, self.rows, self.wall()),
         )
 
 
-def save_expert_files(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]]) -> None:
-    model.save(d / "model.zip")
+#: what SB3 saves that depends on the clock (episode wall times, the start time): left out
+_CLOCK_ATTRS = ["ep_info_buffer", "ep_success_buffer", "start_time"]
+TIMING_FILE = "timing.json"
+
+
+def save_model(model: Any, path: Path) -> None:
+    """``model.save`` with the same bytes for the same weights: no clock-dependent attributes
+    (SB3 sets them again when learning starts) and fixed zip entry timestamps."""
+    buf = io.BytesIO()
+    model.save(buf, exclude=_CLOCK_ATTRS)
+    tmp = path.with_name(path.name + ".tmp")
+    with zipfile.ZipFile(buf) as src, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as dst:
+        for info in src.infolist():
+            zi = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            zi.compress_type = zipfile.ZIP_DEFLATED
+            zi.external_attr = info.external_attr
+            dst.writestr(zi, src.read(info.filename))
+    tmp.replace(path)
+
+
+def save_expert_files(
+    d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall_s: float
+) -> None:
+    save_model(model, d / "model.zip")
     venv = model.get_env()
     if isinstance(venv, VecNormalize):
         venv.save(str(d / "vecnormalize.pkl"))
     (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
     write_curve(d / "curve.csv", rows)
+    timing = {
+        "wall_s": round(wall_s, 2),
+        "timesteps": int(meta["timesteps"]),
+        "steps_per_s": round(meta["timesteps"] / max(wall_s, 1e-9), 1),
+        "updates": [[r["update"], r["timesteps"], r["wall_s"], r["sps"]] for r in rows if "sps" in r],
+    }
+    (d / TIMING_FILE).write_text(json.dumps(timing) + "\n")
+
+
+def read_wall_s(d: Path) -> float:
+    """Wall time recorded in an expert folder (``timing.json``; older folders: ``meta.json``)."""
+    for name, key in ((TIMING_FILE, "wall_s"), ("meta.json", "wall_s")):
+        if (d / name).exists():
+            v = json.loads((d / name).read_text()).get(key)
+            if v is not None:
+                return float(v)
+    return 0.0
 
 
 def write_curve(path: Path, rows: list[dict[str, Any]]) -> None:
@@ -258,9 +302,15 @@ class HeadingFrameObs(VecEnvWrapper):
 
 
 def make_train_env(
-    params: Params, phase: str, seed: int, num_envs: int | None = None
+    params: Params,
+    phase: str,
+    seed: int,
+    num_envs: int | None = None,
+    start_bank: np.ndarray | None = None,
 ) -> VecMonitor | VecEnvWrapper:
-    venv = VecMonitor(BatchedJumpEnv(phase, num_envs=num_envs, params=params, seed=seed))
+    venv = VecMonitor(
+        BatchedJumpEnv(phase, num_envs=num_envs, params=params, seed=seed, start_bank=start_bank)
+    )
     if params.phase(phase).heading_frame:
         venv = HeadingFrameObs(venv)
     ppo = params.train.ppo
@@ -282,8 +332,13 @@ def train_expert(
     resume: bool = False,
     num_envs: int | None = None,
     progress: Any = None,
+    upstream: Path | None = None,
 ) -> dict[str, Any]:
     """Train (or resume) the PPO expert of ``phase``; writes the expert folder ``out_dir``.
+
+    Flight and landing first write their start bank ``out_dir/start_bank.npz``, made by running the
+    upstream expert (``upstream``, default ``phases.<phase>.init.from_expert``; see
+    :mod:`pipeline.banks`), and train from it.
 
     With ``resume``, training continues from ``out_dir/checkpoint`` when it exists: the timestep
     counter, curve and normalisation statistics carry on. With ``finetune_timesteps`` > 0 and a
@@ -296,14 +351,20 @@ def train_expert(
         raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
     if finetune_timesteps < 0:
         raise JumpError(f"fine-tune timesteps must be >= 0, got {finetune_timesteps}")
+    bank = None
+    if phase in PREVIOUS_PHASE:
+        made = make_bank(phase, params, upstream)
+        made.save(Path(out_dir))
+        bank = made.states
+    args = (resume, num_envs, progress, bank)
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
-        return _train_leg(phase, params, out_dir, total_timesteps, seed, resume, num_envs, progress, None)
+        return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None)
     base, base_dir = params.base_leg(phase), out_dir / "base"
     if not (resume and _complete(base_dir, base, phase, total_timesteps)):
-        _train_leg(phase, base, base_dir, total_timesteps, seed, resume, num_envs, progress, None)
+        _train_leg(phase, base, base_dir, total_timesteps, seed, *args, None)
     total = total_timesteps + finetune_timesteps
     leg = params.finetune_leg(phase)
-    return _train_leg(phase, leg, out_dir, total, seed + 1, resume, num_envs, progress, base_dir)
+    return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir)
 
 
 def _train_leg(
@@ -315,6 +376,7 @@ def _train_leg(
     resume: bool,
     num_envs: int | None,
     progress: Any,
+    start_bank: np.ndarray | None,
     init_from: Path | None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
@@ -333,7 +395,7 @@ def _train_leg(
         "num_envs": num_envs or params.env.num_envs,
         "heading_frame": params.phase(phase).heading_frame,
     }
-    venv = make_train_env(params, phase, seed, num_envs)
+    venv = make_train_env(params, phase, seed, num_envs, start_bank)
     rows: list[dict[str, Any]] = []
     wall_offset = 0.0
     if resume and (ckpt / "model.zip").exists():
@@ -344,7 +406,7 @@ def _train_leg(
             venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
         model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
         rows = read_curve(ckpt / "curve.csv")
-        wall_offset = float(old.get("wall_s", 0.0))
+        wall_offset = read_wall_s(ckpt)
         done = int(old["timesteps"])
     elif init_from is not None:
         old = json.loads((init_from / "meta.json").read_text())
@@ -354,7 +416,7 @@ def _train_leg(
         model = PPO.load(init_from / "model.zip", env=venv, device="cpu")
         model.set_random_seed(seed)
         rows = read_curve(init_from / "curve.csv")
-        wall_offset = float(old.get("wall_s", 0.0))
+        wall_offset = read_wall_s(init_from)
         done = int(old["timesteps"])
         meta["finetune_from_timesteps"] = done
     else:
@@ -374,13 +436,14 @@ def _train_leg(
     remaining = total_timesteps - done
     if remaining > 0:
         model.learn(remaining, callback=cb, reset_num_timesteps=done == 0)
-    meta = {**meta, "timesteps": int(model.num_timesteps), "wall_s": round(cb.wall(), 2)}
+    meta = {**meta, "timesteps": int(model.num_timesteps)}
+    wall = cb.wall()
 
     def write(d: Path) -> None:
-        save_expert_files(d, model, meta, rows)
+        save_expert_files(d, model, meta, rows, wall)
 
     # the finished expert: files replaced atomically, the checkpoint dropped
-    for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
+    for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", TIMING_FILE):
         (out_dir / name).unlink(missing_ok=True)
     tmp = out_dir / "final.tmp"
     shutil.rmtree(tmp, ignore_errors=True)
@@ -390,65 +453,7 @@ def _train_leg(
         f.replace(out_dir / f.name)
     tmp.rmdir()
     shutil.rmtree(ckpt, ignore_errors=True)
-    return meta
-
-
-PREVIOUS_PHASE = {"flight": "pushoff", "landing": "flight"}
-_HANDOVER_CACHE: dict[tuple, np.ndarray] = {}
-
-
-def handover_params(params: Params, phase: str, *, from_expert_noise: bool | None = None) -> Params:
-    """The params the previous phase's expert runs under when it makes ``phase``'s start states:
-    ``params`` itself, or with ``phases.<phase>.init.from_expert_noise`` false, the previous phase's
-    start noise set to 0 where that phase itself starts from handover states (landing: the flight
-    then starts exactly from the push-off expert's takeoffs, as in the composed chain). Push-off's
-    randomised crouches are the root of the chain and keep their noise. ``from_expert_noise``, when
-    given, overrides the params' flag (the evaluation's chain figures)."""
-    prev = PREVIOUS_PHASE[phase]
-    cfg = params.phase(prev)
-    noise = params.phase(phase).init.from_expert_noise if from_expert_noise is None else from_expert_noise
-    if noise or not cfg.init.from_expert:
-        return params
-    return replace(
-        params, phases=replace(params.phases, **{prev: replace(cfg, init=cfg.init.without_noise())})
-    )
-
-
-def handover_states(
-    expert_dir: str | Path, phase: str, params: Params, *, n: int = 1000, seed: int = 12345
-) -> np.ndarray:
-    """States (m, 22) in which the previous phase's expert hands over to ``phase``: for flight, the
-    push-off expert's successful takeoffs; for landing, the flight expert's states when the 2 -> 3
-    guard fires (descending below ``transitions.landing_prep_height``, no fall). Deterministic for a
-    seed; run with n envs on its own start distribution, without that phase's start noise when
-    ``init.from_expert_noise`` is false (see :func:`handover_params`)."""
-    if phase not in PREVIOUS_PHASE:
-        raise JumpError(f"phase {phase!r} has no previous phase to start from")
-    params = handover_params(params, phase)
-    key = (str(Path(expert_dir).resolve()), phase, n, seed, params_hash(params, PREVIOUS_PHASE[phase]))
-    if key in _HANDOVER_CACHE:
-        return _HANDOVER_CACHE[key]
-    expert = load_expert(expert_dir)
-    env = BatchedJumpEnv(PREVIOUS_PHASE[phase], num_envs=n, params=params, seed=seed)
-    obs = env.reset()
-    active = np.ones(n, bool)
-    got = np.zeros(n, bool)
-    out = np.zeros((n, S.STATE_DIM))
-    prep_h = params.transitions.landing_prep_height
-    while active.any():
-        obs, _, done, infos = env.step(expert.act(obs))
-        if phase == "landing":
-            m = active & ~done & ~got & (obs[:, S.H] < prep_h) & (obs[:, 3] < 0)
-            out[m], got[m] = obs[m], True
-        for i in np.flatnonzero(active & done):
-            if phase == "flight" and infos[i]["is_success"]:
-                out[i], got[i] = infos[i]["terminal_observation"], True
-        active &= ~done
-    if got.sum() < 10:
-        prev = PREVIOUS_PHASE[phase]
-        raise JumpError(f"the {prev} expert at {expert_dir} hands over in only {got.sum()} of {n} episodes")
-    _HANDOVER_CACHE[key] = out[got]
-    return out[got]
+    return {**meta, "wall_s": round(wall, 2)}
 
 
 class Expert:

@@ -11,8 +11,9 @@ from typing import Any
 from pipeline.config import PHASES, Params
 from pipeline.errors import JumpError
 from pipeline.eval_expert import evaluate_expert
+from pipeline.experts import read_wall_s
 
-FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv")
+FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
 BARS = {
     "pushoff": "takeoff upright (<10 deg) in >= 95 %, ballistic apex of the top within +-5 % of 2.5 m",
     "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first",
@@ -75,7 +76,8 @@ def release_experts(
         "# Released phase experts",
         "",
         "SB3 PPO experts of the full profile, one folder per phase (`model.zip`, `vecnormalize.pkl`",
-        "with the observation statistics, `meta.json`, the training `curve.csv`). Load one with",
+        "with the observation statistics, `meta.json`, the training `curve.csv`; flight and landing",
+        "also `start_bank.npz`, the hand-over states they start from, `pipeline/banks.py`). Load one with",
         "`pipeline.experts.load_expert('models/release/<phase>')`; judge it with",
         "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 0`.",
         "",
@@ -84,9 +86,10 @@ def release_experts(
     ]
     for phase in PHASES:
         meta = json.loads((dst / phase / "meta.json").read_text())
+        wall = read_wall_s(dst / phase)
         lines.append(
-            f"| {phase} | `{meta['params_hash']}` | {meta['timesteps']:,} | {meta['wall_s']:.0f} | "
-            f"{meta['timesteps'] / max(meta['wall_s'], 1e-9):,.0f} |"
+            f"| {phase} | `{meta['params_hash']}` | {meta['timesteps']:,} | {wall:.0f} | "
+            f"{meta['timesteps'] / max(wall, 1e-9):,.0f} |"
         )
     lines += [
         "",

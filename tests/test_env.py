@@ -11,6 +11,7 @@ import pipeline  # noqa: F401  (registers OneLegJump-v0)
 from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
+from tests.conftest import RELEASE
 
 PHASES = ["pushoff", "flight", "landing"]
 
@@ -260,29 +261,39 @@ def test_takeoff_bonus_shrinks_with_angular_momentum(params):
     np.testing.assert_allclose(task0.outcome(*args, angmom_xy=np.full(4, 5.0)).bonus_steps, 60.0)
 
 
-@pytest.mark.parametrize("noise", [True, False])
-def test_landing_bank_comes_from_the_chain_or_the_flight_training_starts(params, noise):
-    """``from_expert_noise: false`` (landing): the flight expert that makes the landing's start
-    states flies from exactly the push-off expert's takeoffs, as in the composed chain; true: from
-    the flight's own noisy training starts. The landing bank differs between the two."""
+def test_landing_bank_holds_the_training_and_the_chain_starts(params):
+    """The landing bank's ``chain_states`` are the flight expert's hand-overs when it flies from
+    exactly the push-off takeoffs (the composed chain); ``states`` when it flies from its own noisy
+    training starts (``init.from_expert_noise: true``). The two differ."""
     from pipeline import state as S
-    from pipeline.experts import handover_params, handover_states
+    from pipeline.banks import handover_params, load_bank
 
-    p = _with_init(params, "landing", from_expert_noise=noise)
-    hp = handover_params(p, "landing")
-    assert (hp is p) == noise
-    # compared on the speeds, angles and rates: a start's joint angles are clipped to their ranges
-    # and its toe lifted to the takeoff clearance, noise or not
+    bank = load_bank(RELEASE / "landing")
+    assert bank.states.shape[1] == bank.chain_states.shape[1] == S.STATE_DIM
+    assert bank.states.shape != bank.chain_states.shape or not np.allclose(bank.states, bank.chain_states)
+    # the flight starts the chain bank was flown from: exactly the push-off takeoffs. Compared on the
+    # speeds, angles and rates: a start's joint angles are clipped and its toe lifted, noise or not
     cols = np.r_[S.LIN_VEL, S.RPY, S.ANG_VEL, S.JOINT_VEL]
-    takeoffs = handover_states(p.phases.flight.init.from_expert, "flight", p)[:, cols]
-    starts = BatchedJumpEnv("flight", num_envs=24, params=hp, seed=5).reset()[:, cols]
-    nearest = np.abs(starts[:, None, :] - takeoffs[None]).max(-1).min(1)  # (24,) to the closest takeoff
-    if noise:
-        assert (nearest > 1e-3).all()
-    else:
-        assert nearest.max() < 1e-6
-        src = p.phases.landing.init.from_expert
-        chain = handover_states(src, "landing", p)
-        noisy = handover_states(src, "landing", _with_init(p, "landing", from_expert_noise=True))
-        assert chain.shape[1] == S.STATE_DIM
-        assert chain.shape != noisy.shape or not np.allclose(chain, noisy)
+    takeoffs = load_bank(RELEASE / "flight").states
+    for hp, exact in ((handover_params(params, "landing", from_expert_noise=False), True), (params, False)):
+        starts = BatchedJumpEnv("flight", num_envs=24, params=hp, seed=5, start_bank=takeoffs).reset()
+        nearest = np.abs(starts[:, None, cols] - takeoffs[None, :, cols]).max(-1).min(1)  # (24,)
+        assert (nearest.max() < 1e-6) if exact else (nearest > 1e-3).all()
+
+
+@pytest.mark.parametrize("phase", ["flight", "landing"])
+def test_released_banks_are_what_the_released_upstream_expert_hands_over(params, phase):
+    """Provenance: running the released upstream expert again makes the released bank, bit for bit."""
+    from pipeline.banks import PREVIOUS_PHASE, load_bank, make_bank
+
+    made = make_bank(phase, params, RELEASE / PREVIOUS_PHASE[phase])
+    released = load_bank(RELEASE / phase)
+    np.testing.assert_array_equal(made.states, released.states)
+    if phase == "landing":
+        np.testing.assert_array_equal(made.chain_states, released.chain_states)
+    assert released.meta["source_phase"] == PREVIOUS_PHASE[phase]
+
+
+def test_missing_bank_is_one_clear_error(params, tmp_path):
+    with pytest.raises(JumpError, match="no start bank"):
+        BatchedJumpEnv("flight", num_envs=2, params=params, start_bank=tmp_path)

@@ -21,6 +21,7 @@ def test_release_folder_is_complete():
     for ph in ("pushoff", "flight", "landing"):
         for f in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
             assert (RELEASE / ph / f).exists(), (ph, f)
+        assert (RELEASE / ph / "start_bank.npz").exists() == (ph != "pushoff")
         meta = json.loads((RELEASE / ph / "meta.json").read_text())
         assert meta["phase"] == ph and meta["timesteps"] > 0
     assert "params hash" in (RELEASE / "MODEL_CARD.md").read_text()
