@@ -33,6 +33,7 @@ stages:
     deps:
       - stages/train_expert.py
       - pipeline/experts.py
+      - pipeline/banks.py
       - pipeline/env.py
       - pipeline/sim.py
       - pipeline/phases.py
@@ -59,6 +60,7 @@ stages:
     deps:
       - stages/train_expert.py
       - pipeline/experts.py
+      - pipeline/banks.py
       - pipeline/env.py
       - pipeline/sim.py
       - pipeline/phases.py
@@ -87,6 +89,7 @@ stages:
     deps:
       - stages/train_expert.py
       - pipeline/experts.py
+      - pipeline/banks.py
       - pipeline/env.py
       - pipeline/sim.py
       - pipeline/phases.py

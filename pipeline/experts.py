@@ -181,9 +181,19 @@ _CLOCK_ATTRS = ["ep_info_buffer", "ep_success_buffer", "start_time"]
 TIMING_FILE = "timing.json"
 
 
+def _stable_data(raw: bytes) -> bytes:
+    """SB3's ``data`` entry with only the pickled form of each serialised object: the readable
+    extras beside it print memory addresses (``<function ... at 0x7f...>``) that differ per run."""
+    data = json.loads(raw)
+    for k, v in data.items():
+        if isinstance(v, dict) and ":serialized:" in v:
+            data[k] = {key: v[key] for key in (":type:", ":serialized:") if key in v}
+    return json.dumps(data, indent=4).encode()
+
+
 def save_model(model: Any, path: Path) -> None:
     """``model.save`` with the same bytes for the same weights: no clock-dependent attributes
-    (SB3 sets them again when learning starts) and fixed zip entry timestamps."""
+    (SB3 sets them again when learning starts), no memory addresses, fixed zip timestamps."""
     buf = io.BytesIO()
     model.save(buf, exclude=_CLOCK_ATTRS)
     tmp = path.with_name(path.name + ".tmp")
@@ -192,7 +202,8 @@ def save_model(model: Any, path: Path) -> None:
             zi = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
             zi.compress_type = zipfile.ZIP_DEFLATED
             zi.external_attr = info.external_attr
-            dst.writestr(zi, src.read(info.filename))
+            body = src.read(info.filename)
+            dst.writestr(zi, _stable_data(body) if info.filename == "data" else body)
     tmp.replace(path)
 
 

@@ -119,6 +119,15 @@ def collect_windows(
     return kept, report
 
 
+#: timings in the harvest report: printed, but kept out of the datasets (an identical rerun must
+#: write identical files, so DVC tells a real change from a clock)
+CLOCK_KEYS = ("collect_s", "write_s")
+
+
+def _unclocked(report: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in report.items() if k not in CLOCK_KEYS}
+
+
 def harvest(
     controller_dir: Path,
     out_root: Path,
@@ -175,7 +184,7 @@ def harvest(
             task=f"transition {t}: {PHASE_NAMES[a]} -> {PHASE_NAMES[b]}",
             description=desc,
             replace=replace,
-            extra_files={"harvest.json": json.dumps({**report, "transition": t}, indent=2) + "\n"},
+            extra_files={"harvest.json": json.dumps({**_unclocked(report), "transition": t}, indent=2)},
             progress=None if progress is None else (lambda i, t=t: progress(f"write {t}", {t: i})),
         )
     report["write_s"] = time.perf_counter() - t1

@@ -75,6 +75,13 @@ def test_eval_bad_input(tmp_path):
     assert r.returncode == 2 and "unknown phase" in r.stderr
 
 
+def test_eval_expert_refuses_an_expert_of_another_phase():
+    from tests.conftest import RELEASE
+
+    r = jump("eval-expert", "pushoff", "--model", str(RELEASE / "landing"), "--episodes", "2", check=False)
+    assert r.returncode == 2 and "holds a landing expert, not a pushoff one" in r.stderr
+
+
 def test_loader_applies_saved_normalisation(smoke_expert):
     import pickle
 
@@ -115,6 +122,19 @@ def test_same_seed_same_expert(smoke_expert, tmp_path, params_file):
     )
     states = np.random.default_rng(1).normal(size=(16, 22)).astype(np.float32)
     np.testing.assert_array_equal(load_expert(smoke_expert).act(states), load_expert(again).act(states))
+    # the same bytes in every file DVC hashes (timing.json and sb3_log/ are .dvcignore'd), so an
+    # identical `dvc repro` leaves dvc.lock unchanged
+    files = lambda d: sorted(  # noqa: E731
+        str(f.relative_to(d))
+        for f in d.rglob("*")
+        if f.is_file() and f.name != "timing.json" and "sb3_log" not in f.parts
+    )
+    assert files(again) == files(smoke_expert) and "start_bank.npz" in files(again)
+    for f in files(again):
+        assert (again / f).read_bytes() == (smoke_expert / f).read_bytes(), f
+    ignored = (ROOT / ".dvcignore").read_text().split()
+    assert "timing.json" in ignored and "sb3_log/" in ignored
+    assert "wall_s" in json.loads((again / "timing.json").read_text())
 
 
 def test_resume_after_kill_continues_the_step_counter(tmp_path, params_file):
