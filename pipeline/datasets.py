@@ -1,6 +1,6 @@
 """Transition datasets in the LeRobot format (v3.0, lerobot 0.4.4): writing with LeRobot's own API
 into a temporary folder that is moved into place only once finalised, a dataset card, and the
-readers used by ``jump data info|show``."""
+readers and the checker used by ``jump data info|show|verify``."""
 
 from __future__ import annotations
 
@@ -161,3 +161,234 @@ def dataset_info(path: Path) -> dict[str, Any]:
         "harvest": harvest,
         "features": feats,
     }
+
+
+#: columns of the episodes index (meta/episodes/*/*.parquet) that ``verify_dataset`` reads
+_EPISODE_COLUMNS = (
+    "episode_index",
+    "length",
+    "dataset_from_index",
+    "dataset_to_index",
+    "data/chunk_index",
+    "data/file_index",
+)
+
+
+def _read_parquet(f: Path, columns: Sequence[str] | None = None):
+    """Read a parquet file, any failure (truncated, not parquet, missing columns) a one-line
+    :class:`JumpError` naming the file."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_table(f, columns=list(columns) if columns is not None else None)
+    except (pa.ArrowException, OSError, ValueError) as exc:
+        msg = " ".join(str(exc).replace(f"'{f}'", "").split())  # pyarrow repeats the path
+        msg = msg.removeprefix("Could not open Parquet input source :").strip().split(". ")[0].rstrip(".")
+        raise JumpError(f"{f}: not a readable parquet file ({msg})") from None
+
+
+def _arrow_shape(tp) -> tuple[int | None, ...]:
+    """The per-row shape a pyarrow type stores: () for a scalar, one entry per list level
+    (None where the list has no fixed size)."""
+    import pyarrow as pa
+
+    shape: list[int | None] = []
+    while pa.types.is_list(tp) or pa.types.is_large_list(tp) or pa.types.is_fixed_size_list(tp):
+        shape.append(tp.list_size if pa.types.is_fixed_size_list(tp) else None)
+        tp = tp.value_type
+    return tuple(shape)
+
+
+def _arrow_leaf(tp):
+    import pyarrow as pa
+
+    while pa.types.is_list(tp) or pa.types.is_large_list(tp) or pa.types.is_fixed_size_list(tp):
+        tp = tp.value_type
+    return tp
+
+
+def _check_columns(f: Path, schema, features: dict[str, dict]) -> None:
+    """Data columns against info.json's features: names, and shape and dtype where the parquet
+    type tells them (fixed-size lists; a shape-(1,) feature is stored as a scalar)."""
+    import pyarrow as pa
+
+    stored = {k: ft for k, ft in features.items() if ft.get("dtype") != "video"}  # videos live in mp4s
+    names = [n for n in schema.names if not n.startswith("__index_level_")]
+    missing = [k for k in stored if k not in names]
+    if missing:
+        raise JumpError(f"{f}: column(s) {', '.join(missing)} of meta/info.json's features missing")
+    extra = [n for n in names if n not in stored]
+    if extra:
+        raise JumpError(f"{f}: column(s) {', '.join(extra)} not among meta/info.json's features")
+    for k, ft in stored.items():
+        tp = schema.field(k).type
+        want = tuple(ft.get("shape") or ())
+        got = _arrow_shape(tp)
+        if got == ():
+            got = (1,) if want == (1,) else ()  # LeRobot stores shape-(1,) features as scalars
+        if len(got) != len(want) or any(g is not None and g != w for g, w in zip(got, want, strict=False)):
+            shown = tuple("?" if g is None else g for g in got)
+            raise JumpError(f"{f}: column {k} has shape {shown}, meta/info.json says {want}")
+        try:
+            dtype = pa.from_numpy_dtype(np.dtype(ft["dtype"]))
+        except (TypeError, KeyError, pa.ArrowException):
+            continue  # image, string, ...: no numeric dtype to compare
+        if _arrow_leaf(tp) != dtype:
+            raise JumpError(f"{f}: column {k} holds {_arrow_leaf(tp)}, meta/info.json says {ft['dtype']}")
+
+
+def _non_finite(obj: Any, key: str = "") -> str | None:
+    """The first key path in a JSON value whose number is NaN or infinite, else None."""
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            bad = _non_finite(v, f"{key}.{k}" if key else str(k))
+            if bad:
+                return bad
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            bad = _non_finite(v, f"{key}[{i}]")
+            if bad:
+                return bad
+    elif isinstance(obj, float) and not np.isfinite(obj):
+        return f"{key} = {obj}"
+    return None
+
+
+def verify_dataset(root: Path) -> dict[str, Any]:
+    """Check a LeRobot v3 dataset on disk without LeRobot: every parquet file under ``data/`` and
+    ``meta/`` opens and decodes; the data columns match ``meta/info.json``'s features; the rows
+    per episode match the episodes index (``length``, ``dataset_from_index``/``dataset_to_index``,
+    the data file it names) and the totals match ``info.json`` (``total_episodes``,
+    ``total_frames``); ``meta/stats.json`` holds only finite numbers. Raises :class:`JumpError`
+    (one line, naming the bad file) at the first problem; returns the counts otherwise."""
+    root = Path(root)
+    info_f = root / "meta" / "info.json"
+    if not info_f.exists():
+        raise JumpError(f"not a LeRobot dataset: {root} (meta/info.json missing)")
+    try:
+        info = json.loads(info_f.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise JumpError(f"{info_f}: not valid JSON ({exc.__class__.__name__})") from None
+    for k in ("total_episodes", "total_frames", "features", "data_path"):
+        if k not in info:
+            raise JumpError(f"{info_f}: key {k!r} missing")
+    n_eps, n_frames, features = info["total_episodes"], info["total_frames"], info["features"]
+
+    # the episodes index
+    ep_files = sorted((root / "meta" / "episodes").glob("*/*.parquet"))
+    if not ep_files:
+        raise JumpError(f"{root / 'meta' / 'episodes'}: no episodes index (*/*.parquet)")
+    episodes: dict[int, dict[str, Any]] = {}
+    for f in ep_files:
+        table = _read_parquet(f)
+        missing = [c for c in _EPISODE_COLUMNS if c not in table.column_names]
+        if missing:
+            raise JumpError(f"{f}: episodes index column(s) {', '.join(missing)} missing")
+        for row in table.select(list(_EPISODE_COLUMNS)).to_pylist():
+            e = row["episode_index"]
+            if e in episodes:
+                raise JumpError(f"{f}: episode {e} listed twice in the episodes index")
+            if row["length"] != row["dataset_to_index"] - row["dataset_from_index"]:
+                raise JumpError(
+                    f"{f}: episode {e} length {row['length']} but dataset_from_index "
+                    f"{row['dataset_from_index']} .. dataset_to_index {row['dataset_to_index']}"
+                )
+            episodes[e] = {**row, "index_file": f}
+    if len(episodes) != n_eps or sorted(episodes) != list(range(n_eps)):
+        raise JumpError(
+            f"{info_f}: total_episodes {n_eps} but the episodes index lists {len(episodes)} "
+            f"(episodes {_ranges(sorted(episodes))})"
+        )
+    start = 0
+    for e in range(n_eps):
+        ep = episodes[e]
+        if ep["dataset_from_index"] != start:
+            raise JumpError(
+                f"{ep['index_file']}: episode {e} starts at dataset_from_index "
+                f"{ep['dataset_from_index']}, expected {start} (the previous episode's end)"
+            )
+        start = ep["dataset_to_index"]
+        ep["data_file"] = root / info["data_path"].format(
+            chunk_index=ep["data/chunk_index"], file_index=ep["data/file_index"]
+        )
+    for e in range(n_eps):
+        if not episodes[e]["data_file"].exists():
+            raise JumpError(
+                f"{episodes[e]['data_file']}: missing (the episodes index puts episode {e} in it)"
+            )
+
+    # the data files
+    data_files = sorted((root / "data").glob("**/*.parquet"))
+    if not data_files:
+        raise JumpError(f"no parquet data under {root / 'data'}")
+    rows: dict[int, list[tuple[Path, np.ndarray]]] = {}
+    total = 0
+    for f in data_files:
+        table = _read_parquet(f)
+        _check_columns(f, table.schema, features)
+        ep_idx = np.asarray(table.column("episode_index").to_numpy()).ravel()
+        index = np.asarray(table.column("index").to_numpy()).ravel()
+        total += table.num_rows
+        for e in np.unique(ep_idx):
+            e = int(e)
+            if e not in episodes:
+                raise JumpError(f"{f}: rows of episode {e}, which the episodes index does not list")
+            rows.setdefault(e, []).append((f, index[ep_idx == e]))
+    for e in range(n_eps):
+        ep = episodes[e]
+        parts = rows.get(e, [])
+        where = [f for f, _ in parts]
+        if ep["data_file"] not in where:
+            shown = ", ".join(map(str, where)) or "no data file"
+            raise JumpError(f"{ep['data_file']}: holds no rows of episode {e} (found in {shown})")
+        if len(where) > 1:
+            shown = ", ".join(str(f) for f in where if f != ep["data_file"])
+            raise JumpError(
+                f"{shown}: rows of episode {e}, which the episodes index puts in {ep['data_file']}"
+            )
+        idx = next(i for f, i in parts if f == ep["data_file"])
+        if len(idx) != ep["length"]:
+            raise JumpError(
+                f"{ep['data_file']}: episode {e} has {len(idx)} rows, the episodes index "
+                f"({ep['index_file']}) says {ep['length']}"
+            )
+        if len(idx) and (idx.min() != ep["dataset_from_index"] or idx.max() != ep["dataset_to_index"] - 1):
+            raise JumpError(
+                f"{ep['data_file']}: episode {e} rows have index {idx.min()} .. {idx.max()}, the episodes "
+                f"index says {ep['dataset_from_index']} .. {ep['dataset_to_index'] - 1}"
+            )
+    if total != n_frames:
+        raise JumpError(f"{info_f}: total_frames {n_frames} but the data files hold {total} rows")
+
+    # the rest of meta/
+    for f in sorted((root / "meta").glob("*.parquet")):
+        _read_parquet(f)  # tasks.parquet
+    stats_f = root / "meta" / "stats.json"
+    if not stats_f.exists():
+        raise JumpError(f"{stats_f}: missing")
+    try:
+        stats = json.loads(stats_f.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise JumpError(f"{stats_f}: not valid JSON ({exc.__class__.__name__})") from None
+    bad = _non_finite(stats)
+    if bad:
+        raise JumpError(f"{stats_f}: not finite: {bad}")
+    return {
+        "path": str(root),
+        "episodes": n_eps,
+        "frames": n_frames,
+        "data_files": len(data_files),
+        "episode_index_files": len(ep_files),
+    }
+
+
+def _ranges(xs: Sequence[int]) -> str:
+    """``[0, 1, 2, 5]`` -> ``'0-2, 5'``."""
+    spans: list[list[int]] = []
+    for x in xs:
+        if spans and x == spans[-1][1] + 1:
+            spans[-1][1] = x
+        else:
+            spans.append([x, x])
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in spans) or "none"

@@ -1,4 +1,4 @@
-"""``jump harvest`` and ``jump data info|show``: the transition datasets."""
+"""``jump harvest`` and ``jump data info|show|verify``: the transition datasets."""
 
 from __future__ import annotations
 
@@ -68,9 +68,10 @@ def harvest_cmd(
 @data_app.command("info")
 @user_errors
 def data_info(path: Path = typer.Argument(..., help="A dataset root, e.g. data/transitions/t23.")) -> None:
-    """Print a dataset's counts, harvest summary and per-feature stats."""
-    from pipeline.datasets import dataset_info
+    """Verify a dataset (as data verify), then print its counts, harvest summary and per-feature stats."""
+    from pipeline.datasets import dataset_info, verify_dataset
 
+    verify_dataset(path)
     info = dataset_info(path)
     console.print(
         f"[bold]{info['repo_id']}[/] ({info['codebase_version']}, {info['fps']} fps): "
@@ -83,13 +84,28 @@ def data_info(path: Path = typer.Argument(..., help="A dataset root, e.g. data/t
             f"harvest: seed {h['seed']}, {h['num_envs']} envs, "
             f"replaced windows {h['replaced_windows'].get(t)}, experts {h['experts']}"
         )
-    tab = Table(title="features (mean / std / min / max, first 6 components)")
-    for c in ("feature", "mean", "std", "min", "max"):
-        tab.add_column(c)
+    # one row per feature, its full name on the left; the stats of its first 6 components one a line
+    tab = Table(title="features: mean / std / min / max of the first 6 components, one a line")
+    tab.add_column("feature", no_wrap=True, overflow="fold")
+    for c in ("mean", "std", "min", "max"):
+        tab.add_column(c, justify="right")
     for k, st in info["features"].items():
-        cells = [" ".join(f"{v:.3g}" for v in list(st.get(s, []))[:6]) for s in ("mean", "std", "min", "max")]
+        cells = [
+            "\n".join(f"{v:.3g}" for v in list(st.get(s, []))[:6]) for s in ("mean", "std", "min", "max")
+        ]
         tab.add_row(k, *cells)
     console.print(tab)
+
+
+@data_app.command("verify")
+@user_errors
+def data_verify(path: Path = typer.Argument(..., help="A dataset root, e.g. data/transitions/t23.")) -> None:
+    """Check a dataset's files: parquet readable, row counts match meta/, columns match the features,
+    stats finite."""
+    from pipeline.datasets import verify_dataset
+
+    res = verify_dataset(path)
+    console.print(f"OK {path}: {res['episodes']} episodes, {res['frames']} frames", highlight=False)
 
 
 @data_app.command("show")
