@@ -378,7 +378,11 @@ def load_params(path: str | Path = DEFAULT_PARAMS) -> Params:
         raw = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML ({exc.__class__.__name__})") from None
-    return parse_params(raw or {})
+    try:
+        return parse_params(raw or {})
+    except ConfigError as exc:  # name the file read, not always params.yaml
+        msg = str(exc).removeprefix("params.yaml: ")
+        raise ConfigError(msg if msg.startswith(f"{path}: ") else f"{path}: {msg}") from None
 
 
 def load_raw(path: str | Path = DEFAULT_PARAMS) -> dict[str, Any]:

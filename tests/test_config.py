@@ -53,3 +53,28 @@ def test_bad_yaml(tmp_path):
     p.write_text(yaml.safe_dump({"seed": 0}))
     with pytest.raises(ConfigError, match="missing key"):
         load_params(p)
+
+
+@pytest.mark.parametrize(
+    "mutate, msg",
+    [
+        (lambda r: r["env"].pop("num_envs"), "missing key 'env.num_envs'"),
+        (lambda r: r["env"].__setitem__("num_env", 3), "unknown key 'env.num_env'"),
+        (lambda r: r.__setitem__("seed", "zero"), "'seed' must be"),
+    ],
+)
+def test_errors_name_the_file_read(raw, tmp_path, mutate, msg):
+    """--params other.yaml: the message names other.yaml, not params.yaml (library and CLI)."""
+    from typer.testing import CliRunner
+
+    from pipeline.cli import app
+
+    mutate(raw)
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.raises(ConfigError) as exc:
+        load_params(other)
+    assert str(exc.value).startswith(f"{other}: {msg}")
+    assert "params.yaml" not in str(exc.value)
+    r = CliRunner().invoke(app, ["bench", "env", "--params", str(other)])
+    assert r.exit_code == 2 and r.stderr.strip().startswith(f"error: {other}: {msg}"), r.output
