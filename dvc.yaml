@@ -146,8 +146,67 @@ stages:
       - env
       - phases
       - transitions
+      - corrector.teacher
     outs:
       - data/transitions
+
+  train_corrector_bc:
+    cmd: python -m stages.train_corrector_bc
+    deps:
+      - stages/train_corrector_bc.py
+      - pipeline/corrector.py
+      - pipeline/corrector_train.py
+      - pipeline/corrector_env.py
+      - pipeline/composed.py
+      - data/transitions
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - seed
+      - profile
+      - corrector.net
+      - corrector.bc
+      - corrector.teacher
+    outs:
+      - models/corrector/bc
+    metrics:
+      - reports/corrector_bc.json:
+          cache: false
+    plots:
+      - reports/curves/corrector_bc.csv:
+          cache: false
+          x: epoch
+          y: val_loss
+
+  train_corrector_rl:
+    cmd: python -m stages.train_corrector_rl
+    deps:
+      - stages/train_corrector_rl.py
+      - pipeline/corrector.py
+      - pipeline/corrector_train.py
+      - pipeline/corrector_env.py
+      - pipeline/composed.py
+      - pipeline/transitions.py
+      - pipeline/rewards.py
+      - models/corrector/bc
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - profile
+      - env
+      - phases
+      - transitions
+      - disturbance
+      - corrector
+    outs:
+      - models/corrector/rl
+    plots:
+      - reports/curves/corrector_rl.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
 
   evaluate:
     cmd: python -m stages.evaluate
@@ -155,16 +214,20 @@ stages:
       - stages/evaluate.py
       - pipeline/evaluate.py
       - pipeline/composed.py
+      - pipeline/corrector.py
       - pipeline/transitions.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - models/corrector/bc
+      - models/corrector/rl
     params:
-      - seed
       - env
       - phases
       - transitions
       - disturbance
+      - corrector.teacher
+      - evaluate
     metrics:
       - reports/metrics.json:
           cache: false

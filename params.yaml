@@ -175,3 +175,51 @@ disturbance:
   joint_angle_deg: [3.82, 1.758]
   base_angle_deg: [1.37, 2.291]
   velocity_mps: [0.46, 0.407]
+
+# The skill-transition corrector (paper Fig. 4, Eq. 4-5, 8-9; pipeline/corrector.py).
+corrector:
+  teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
+    ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
+  net:
+    transition_encoder: [64, 64]   # on o_trans = [a_diff, s_switch] (28)
+    robot_encoder: [64, 64]        # on o_robot = [a_select, s_t] (28) (+ 5 extra inputs)
+    action_model: [128, 128]       # on the concatenated features -> a_trans (6)
+    extra_inputs: true    # extension: + time since the switch / window length, transition one-hot
+    max_correction: 0.5   # a_trans = 0.5 x clip(output, -1, 1), in units of the torque limits
+    log_std_init: -1.6    # exploration of PPO fine-tuning, in output units
+  bc:
+    epochs_smoke: 2
+    epochs_full: 60
+    batch_size: 256
+    learning_rate: 0.001
+    weight_decay: 0.0
+    val_fraction: 0.15
+  rl:
+    timesteps_smoke: 6400
+    timesteps_full: 6000000
+    num_envs: 100
+    seed: 7919            # training starts; evaluation seeds are 0, 1, 2, ... (never this)
+    disturb_scale: [0.0, 1.5]   # Table 2 x U(0, 1.5) per training start
+    imitation_weight: 1.0 # R_trans = R_phase + w R_imitation
+    success_bonus: 50.0   # once, when the jump cycle completes (extension)
+    max_steps: 600        # 6 s, the evaluation's limit
+    checkpoint_every: 10
+    ppo:
+      n_steps: 64
+      batch_size: 1600
+      n_epochs: 5
+      learning_rate: 0.0001
+      gamma: 0.99
+      gae_lambda: 0.95
+      clip_range: 0.2
+      ent_coef: 0.0
+      vf_coef: 0.5
+      max_grad_norm: 0.5
+      norm_reward: true
+
+# The evaluation matrix (jump evaluate, DVC stage evaluate): every variant on the same starts.
+# Seeds: none is a training seed (harvest/BC: seed 0; RL: corrector.rl.seed).
+evaluate:
+  episodes: 100
+  seeds: [1, 2, 3]
+  max_time: 6.0

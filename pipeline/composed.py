@@ -6,10 +6,16 @@ window the outgoing expert acts too (a_out) and a_diff = a_out - a_select (the p
 a corrector, when given and only inside windows, adds a_trans; the final action is
 clip(a_select + a_trans, -1, 1). Without a corrector this is hard switching.
 
-The teacher for behaviour cloning (SPEC section 5) is a cross-fade from the outgoing to the incoming
-expert across the window: a_teacher = (1 - alpha) a_out + alpha a_select with alpha = k / K at the
-k-th of K window steps, so the label correction is a_teacher - a_select = (1 - alpha) a_diff: the
-action starts where the old expert was (no jump) and hands over linearly.
+The teacher for behaviour cloning (SPEC section 5) is a short ramp from the outgoing to the incoming
+expert right after each switch: label = (1 - k / R_t) a_diff at the k-th window step (k = 1, 2, ...)
+for k < R_t, then 0, with R_t = ``corrector.teacher.ramp_steps[t]`` (0: no label). A cross-fade over
+the whole window was measured to hurt (docs/experiments.md): across the 1.0 s t23 window it keeps
+feeding the flight expert's action into the landing.
+
+Each step is :meth:`ComposedController.observe` (the experts' actions at the current state, the
+corrector's inputs) then :meth:`ComposedController.apply` (the correction, the physics, the manager);
+:meth:`ComposedController.step` does both with the controller's own corrector, the RL env
+(pipeline/corrector_env.py) puts PPO's action in between.
 """
 
 from __future__ import annotations
@@ -26,19 +32,43 @@ from pipeline.phases import PhaseTask
 from pipeline.sim import RobotBatch
 from pipeline.transitions import TRANSITION_PHASES, TRANSITIONS, next_phase, transition_id
 
-#: corrector(o_trans (n, 28), o_robot (n, 28)) -> a_trans (n, 6)
-Corrector = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+@dataclass
+class CorrectorInput:
+    """What a corrector sees of the m envs inside a transition window (the active one)."""
+
+    a_diff: np.ndarray  # (m, 6) outgoing - incoming expert action
+    s_switch: np.ndarray  # (m, 22) state at the switch
+    a_select: np.ndarray  # (m, 6) selected expert's action
+    state: np.ndarray  # (m, 22) current state s_t
+    transition: np.ndarray  # (m,) index into TRANSITIONS
+    win_step: np.ndarray  # (m,) 0-based step inside the window
+    window_steps: np.ndarray  # (m,) length of that window in steps
+    teacher: np.ndarray  # (m, 6) the BC label at this step
 
 
-def sample_disturbance(rng: np.random.Generator, n: int, params: Params) -> tuple[np.ndarray, ...]:
+#: corrector(CorrectorInput of m envs) -> a_trans (m, 6)
+Corrector = Callable[[CorrectorInput], np.ndarray]
+
+
+def teacher_oracle(inp: CorrectorInput) -> np.ndarray:
+    """The BC label used as the corrector itself (``jump evaluate --variant teacher``)."""
+    return inp.teacher
+
+
+def sample_disturbance(
+    rng: np.random.Generator, n: int, params: Params, scale: float | np.ndarray = 1.0
+) -> tuple[np.ndarray, ...]:
     """Table 2 initial-state errors for n envs: joint angles (n, 6) rad, base roll/pitch/yaw (n, 3)
     rad, base linear velocity (n, 3) m/s. Each magnitude is |N(mean, std)|; joint and base angle
     errors get a random sign each; the velocity error points along a uniformly random horizontal
-    direction."""
+    direction. ``scale`` (scalar or (n,)) multiplies every error (the sweep's k x Table 2)."""
     d = params.disturbance
+    k = np.broadcast_to(np.asarray(scale, float), (n,))
 
     def mag(mean_std: tuple[float, float], shape: tuple[int, ...]) -> np.ndarray:
-        return np.abs(rng.normal(mean_std[0], mean_std[1], shape))
+        x = np.abs(rng.normal(mean_std[0], mean_std[1], shape))
+        return x * k.reshape((n,) + (1,) * (len(shape) - 1))
 
     sign = lambda shape: rng.choice([-1.0, 1.0], size=shape)  # noqa: E731
     dq = np.deg2rad(mag(d.joint_angle_deg, (n, 6))) * sign((n, 6))
@@ -47,6 +77,22 @@ def sample_disturbance(rng: np.random.Generator, n: int, params: Params) -> tupl
     v = mag(d.velocity_mps, (n,))
     dv = np.stack([v * np.cos(heading), v * np.sin(heading), np.zeros(n)], axis=1)
     return dq, drpy, dv
+
+
+@dataclass
+class Observation:
+    """:meth:`ComposedController.observe`'s result for the N envs (arrays as in :class:`StepRecord`);
+    ``idx`` are the envs inside a window, ``inp`` their corrector input."""
+
+    a_select: np.ndarray
+    win_open: np.ndarray
+    a_out: np.ndarray
+    a_in: np.ndarray
+    a_diff: np.ndarray
+    teacher: np.ndarray
+    active: np.ndarray
+    idx: np.ndarray
+    inp: CorrectorInput
 
 
 @dataclass
@@ -67,7 +113,7 @@ class StepRecord:
     a_out: np.ndarray  # (N, 3, 6) outgoing expert of each open window's transition
     a_in: np.ndarray  # (N, 3, 6) incoming expert of each open window's transition
     a_diff: np.ndarray  # (N, 3, 6) a_out - a_in
-    teacher: np.ndarray  # (N, 3, 6) BC label (1 - alpha) a_diff
+    teacher: np.ndarray  # (N, 3, 6) BC label (ramp of a_diff after the switch)
     active: np.ndarray  # (N,) transition index of the active window, -1 none
     reward: np.ndarray  # (N,) phase reward of the active phase
     next_state: np.ndarray  # (N, 22)
@@ -92,6 +138,8 @@ class ComposedController:
         corrector: optional callable, active only inside transition windows (the active one).
         seed: seed of the start states (env i's k-th start: default_rng([seed, i, k])).
         disturb: ``"none"`` or ``"table2"``.
+        disturb_scale: Table 2 times this; a (low, high) pair draws the factor per start,
+            uniformly, from the start's own generator.
     """
 
     def __init__(
@@ -103,9 +151,13 @@ class ComposedController:
         corrector: Corrector | None = None,
         seed: int = 0,
         disturb: str = "none",
+        disturb_scale: float | tuple[float, float] = 1.0,
     ) -> None:
         if disturb not in ("none", "table2"):
             raise JumpError(f"unknown disturbance {disturb!r}; expected none or table2")
+        self.disturb_scale = disturb_scale
+        ramp = params.corrector.teacher.ramp_steps
+        self.ramp_steps = np.array([int(ramp[t]) for t in TRANSITIONS])
         self.experts = experts
         self.params = params
         self.n = num_envs
@@ -137,7 +189,9 @@ class ComposedController:
         if self.disturb == "table2":
             from pipeline.state import quat_to_rpy, rpy_to_quat
 
-            parts = [sample_disturbance(r, 1, self.params) for r in rngs]
+            ds = self.disturb_scale
+            scales = [r.uniform(*ds) if isinstance(ds, tuple | list) else ds for r in rngs]
+            parts = [sample_disturbance(r, 1, self.params, k) for r, k in zip(rngs, scales, strict=True)]
             dq, drpy, dv = (np.concatenate([p[j] for p in parts]) for j in range(3))
             qpos[:, 7:13] += dq
             qpos[:, 3:7] = rpy_to_quat(quat_to_rpy(qpos[:, 3:7]) + drpy)
@@ -191,10 +245,16 @@ class ComposedController:
         act = np.argmin(steps, axis=1)
         return np.where((self.win_step >= 0).any(axis=1), act, -1)
 
-    def step(self) -> StepRecord:
-        """One control step of all N envs (dead envs are held with zero torque and ignored)."""
-        from pipeline.rewards import reward_terms, total_reward
+    def teacher_correction(self, a_diff: np.ndarray, win_open: np.ndarray) -> np.ndarray:
+        """The BC label of each open window, (N, 3, 6): (1 - k / R_t) a_diff at the k-th window step
+        while k < R_t (the ramp of transition t), else 0."""
+        k = np.where(win_open, self.win_step + 1, 0)
+        r = self.ramp_steps[None, :]
+        w = np.where(win_open & (k < r), 1.0 - k / np.maximum(r, 1), 0.0)
+        return w[..., None] * a_diff
 
+    def observe(self) -> Observation:
+        """The experts' actions at the current state and the corrector's inputs (nothing moves)."""
         s = self.state
         n = self.n
         a_sel = self._act(self.phase, s)
@@ -212,17 +272,39 @@ class ComposedController:
                 if other.any():
                     a_in[other, t] = self.experts[dst].act(s[other])
         a_diff = np.where(win_open[..., None], a_out - a_in, 0.0)
-        k = np.where(win_open, self.win_step + 1, 0)
-        alpha = np.clip(k / self.window_steps[None, :], 0.0, 1.0)
-        teacher = np.where(win_open[..., None], (1.0 - alpha)[..., None] * a_diff, 0.0)
+        teacher = self.teacher_correction(a_diff, win_open)
         active = self.active_window()
-        a_trans = np.zeros_like(a_sel)
-        in_win = active >= 0
-        if self.corrector is not None and in_win.any():
-            idx = np.flatnonzero(in_win)
-            o_trans = np.concatenate([a_diff[idx, active[idx]], self.s_switch[idx, active[idx]]], axis=1)
-            o_robot = np.concatenate([a_sel[idx], s[idx]], axis=1)
-            a_trans[idx] = self.corrector(o_trans, o_robot)
+        idx = np.flatnonzero(active >= 0)
+        t = active[idx]
+        inp = CorrectorInput(
+            a_diff=a_diff[idx, t],
+            s_switch=self.s_switch[idx, t],
+            a_select=a_sel[idx],
+            state=s[idx],
+            transition=t,
+            win_step=self.win_step[idx, t],
+            window_steps=self.window_steps[t],
+            teacher=teacher[idx, t],
+        )
+        return Observation(a_sel, win_open, a_out, a_in, a_diff, teacher, active, idx, inp)
+
+    def step(self) -> StepRecord:
+        """One control step of all N envs with the controller's own corrector (if any)."""
+        obs = self.observe()
+        a_trans = np.zeros_like(obs.a_select)
+        if self.corrector is not None and obs.idx.size:
+            a_trans[obs.idx] = self.corrector(obs.inp)
+        return self.apply(obs, a_trans)
+
+    def apply(self, obs: Observation, a_trans: np.ndarray) -> StepRecord:
+        """Act ``a_select + a_trans`` (N, 6; a_trans is zeroed outside the windows), clipped, for one
+        control step; then the manager switches phases. Dead envs are held with zero torque."""
+        from pipeline.rewards import reward_terms, total_reward
+
+        s = self.state
+        n = self.n
+        a_sel = obs.a_select
+        a_trans = np.where((obs.active >= 0)[:, None], a_trans, 0.0)
         a_fin = np.clip(a_sel + a_trans, -1.0, 1.0)
         a_fin[~self.alive] = 0.0
 
@@ -243,14 +325,14 @@ class ComposedController:
             a_select=a_sel,
             a_trans=a_trans,
             a_final=a_fin,
-            win_open=win_open,
+            win_open=obs.win_open,
             win_step=self.win_step.copy(),
             s_switch=self.s_switch.copy(),
-            a_out=a_out,
-            a_in=a_in,
-            a_diff=a_diff,
-            teacher=teacher,
-            active=active,
+            a_out=obs.a_out,
+            a_in=obs.a_in,
+            a_diff=obs.a_diff,
+            teacher=obs.teacher,
+            active=obs.active,
             reward=reward,
             next_state=s2,
             switched=np.full(n, -1),
@@ -260,7 +342,7 @@ class ComposedController:
             foot=kin.foot.copy(),
         )
         # windows advance and close after their length; the manager switches phases
-        self.win_step = np.where(win_open, self.win_step + 1, -1)
+        self.win_step = np.where(obs.win_open, self.win_step + 1, -1)
         self.win_step[self.win_step >= self.window_steps[None, :]] = -1
         self.t_phase += self.dt
         new = next_phase(self.phase, s2, self.sim.foot_min_z(), self.t_phase, self.cfg)

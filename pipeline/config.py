@@ -226,6 +226,85 @@ class DisturbanceConfig:
 
 
 @dataclass(frozen=True)
+class TeacherConfig:
+    """The BC label (pipeline/corrector.py ``teacher_correction``): a ramp from the outgoing to the
+    incoming expert over the first ``ramp_steps[t]`` steps after each switch (0: no label)."""
+
+    ramp_steps: dict[str, float]
+
+
+@dataclass(frozen=True)
+class CorrectorNetConfig:
+    """The skill-transition corrector (paper Fig. 4): layer sizes of the transition encoder
+    (on o_trans, 28), the robot-state encoder (on o_robot, 28, plus the extra inputs when
+    ``extra_inputs``) and the action model; a_trans = max_correction * clip(output, -1, 1)."""
+
+    transition_encoder: tuple[int, ...]
+    robot_encoder: tuple[int, ...]
+    action_model: tuple[int, ...]
+    extra_inputs: bool
+    max_correction: float
+    log_std_init: float
+
+
+@dataclass(frozen=True)
+class BCConfig:
+    epochs_smoke: int
+    epochs_full: int
+    batch_size: int
+    learning_rate: float
+    weight_decay: float
+    val_fraction: float  # of the windows (episodes) of each dataset, held out
+
+
+@dataclass(frozen=True)
+class CorrectorPPOConfig:
+    n_steps: int
+    batch_size: int
+    n_epochs: int
+    learning_rate: float
+    gamma: float
+    gae_lambda: float
+    clip_range: float
+    ent_coef: float
+    vf_coef: float
+    max_grad_norm: float
+    norm_reward: bool
+
+
+@dataclass(frozen=True)
+class RLConfig:
+    timesteps_smoke: int
+    timesteps_full: int
+    num_envs: int
+    seed: int  # of the training starts; disjoint from every evaluation seed
+    disturb_scale: tuple[float, float]  # Table 2 x U(low, high) per training start
+    imitation_weight: float  # w of R_imitation (Eq. 8-9)
+    success_bonus: float  # paid once when the cycle completes (extension)
+    max_steps: int  # per episode (one jump cycle)
+    checkpoint_every: int
+    ppo: CorrectorPPOConfig
+
+
+@dataclass(frozen=True)
+class CorrectorConfig:
+    teacher: TeacherConfig
+    net: CorrectorNetConfig
+    bc: BCConfig
+    rl: RLConfig
+
+
+@dataclass(frozen=True)
+class EvaluateConfig:
+    """The evaluation matrix: ``episodes`` envs per cell on each seed set of ``seeds`` (none of them
+    a training seed), conditions ``nominal``, ``disturbed`` (Table 2) and ``disturbed_2x``."""
+
+    episodes: int
+    seeds: tuple[int, ...]
+    max_time: float
+
+
+@dataclass(frozen=True)
 class Params:
     seed: int
     profile: str
@@ -235,7 +314,16 @@ class Params:
     train: TrainConfig
     transitions: TransitionConfig
     disturbance: DisturbanceConfig
+    corrector: CorrectorConfig
+    evaluate: EvaluateConfig
     extra: dict[str, Any] = field(default_factory=dict)
+
+    def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:
+        """``smoke`` or ``full`` by ``profile`` (default ``params.profile``)."""
+        prof = profile or self.profile
+        if prof not in ("smoke", "full"):
+            raise ConfigError(f"unknown profile {prof!r}; expected smoke or full")
+        return smoke if prof == "smoke" else full
 
     def budget(self, phase: str, profile: str | None = None) -> int:
         """Training timesteps of ``phase`` in ``profile`` (default: ``params.profile``)."""
@@ -314,7 +402,7 @@ def _convert(tp: Any, value: Any, key: str) -> Any:
     if origin is dict:
         if not isinstance(value, dict):
             raise ConfigError(f"params.yaml: {key!r} must be a mapping, got {value!r}")
-        names = WINDOW_KEYS if key.endswith("windows") else REWARD_TERMS
+        names = WINDOW_KEYS if key.endswith(("windows", "ramp_steps")) else REWARD_TERMS
         missing = [t for t in names if t not in value]
         unknown = [k for k in value if k not in names]
         if missing or unknown:

@@ -10,7 +10,12 @@ Figures per cell (variant x disturbance): success rate; apex of the top (highest
 cycle, m); landing point of the foot (first floor contact after the 2 -> 3 switch) against the
 takeoff point (foot at the 1 -> 2 switch), x and y mean/std over the envs that landed; and, per
 transition, the largest action jump across the switch, ||a_t - a_t-1|| with a_t the first action
-after the switch.
+after the switch; and ``correction_abs_mean_per_joint`` (the paper's Fig. 10): per transition, the
+mean |a_trans| of each joint over the steps its window was the active one (0 for ``hard``).
+
+Variants: ``hard`` (no corrector), ``teacher`` (the BC label itself as the corrector, an oracle:
+:func:`pipeline.composed.teacher_oracle`), ``bc`` and ``rl`` (the trained corrector networks in
+``<controller>/corrector/<variant>`` or ``corrector_dir``).
 """
 
 from __future__ import annotations
@@ -21,14 +26,25 @@ from typing import Any
 import numpy as np
 
 from pipeline import state as S
-from pipeline.composed import ComposedController
+from pipeline.composed import ComposedController, Corrector, teacher_oracle
 from pipeline.config import Params
 from pipeline.errors import JumpError
 from pipeline.harvest import load_experts
 from pipeline.transitions import TRANSITIONS
 
-VARIANTS = ("hard",)
+VARIANTS = ("hard", "teacher", "bc", "rl")
 DISTURBANCES = ("none", "table2")
+
+
+def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | None) -> Corrector | None:
+    """The corrector of a variant (None for hard switching)."""
+    if variant == "hard":
+        return None
+    if variant == "teacher":
+        return teacher_oracle
+    from pipeline.corrector import load_corrector
+
+    return load_corrector(corrector_dir or controller_dir / "corrector" / variant)
 
 
 def _stat(x: np.ndarray) -> tuple[float, float]:
@@ -45,6 +61,8 @@ def evaluate(
     seed: int = 0,
     max_time: float = 6.0,
     record: bool = False,
+    corrector_dir: Path | None = None,
+    disturb_scale: float = 1.0,
 ) -> dict[str, Any]:
     if variant not in VARIANTS:
         raise JumpError(f"unknown variant {variant!r}; expected one of {', '.join(VARIANTS)}")
@@ -53,7 +71,16 @@ def evaluate(
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     experts = load_experts(controller_dir)
-    ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, disturb=disturb)
+    corrector = make_corrector(variant, Path(controller_dir), corrector_dir)
+    ctl = ComposedController(
+        experts,
+        params,
+        num_envs=episodes,
+        seed=seed,
+        disturb=disturb,
+        disturb_scale=disturb_scale,
+        corrector=corrector,
+    )
     n = episodes
     eps = params.env.foot_contact_eps
     done = np.zeros(n, bool)  # finished (success or failure)
@@ -63,6 +90,8 @@ def evaluate(
     land_xy = np.full((n, 2), np.nan)
     jump_max = np.zeros((n, 3))
     prev_a = np.zeros((n, 6))
+    corr_sum = np.zeros((3, 6))
+    corr_n = np.zeros(3)
     traj: dict[str, list] = {"top": [], "phase": [], "a_final": [], "h": []}
     for _ in range(int(round(max_time / params.env.control_dt))):
         r = ctl.step()
@@ -74,6 +103,10 @@ def evaluate(
                 m = first[:, t]
                 jump_max[m, t] = np.maximum(jump_max[m, t], jmp[m])
         prev_a = r.a_final
+        for t in range(3):
+            m = live & (r.active == t)
+            corr_sum[t] += np.abs(r.a_trans[m]).sum(axis=0)
+            corr_n[t] += m.sum()
         apex[live] = np.maximum(apex[live], r.next_state[live, S.H])
         takeoff_xy[(r.switched == 1) & live] = r.foot[(r.switched == 1) & live, :2]
         contact = ctl.sim.foot_min_z() < eps
@@ -110,6 +143,10 @@ def evaluate(
         "landing_y_m_mean": y_mean,
         "landing_y_m_std": y_std,
         "switch_action_jump_max": {t: float(jump_max[:, i].max()) for i, t in enumerate(TRANSITIONS)},
+        "correction_abs_mean_per_joint": {
+            t: (corr_sum[i] / max(corr_n[i], 1)).round(6).tolist() for i, t in enumerate(TRANSITIONS)
+        },
+        "disturb_scale": disturb_scale,
         "switch_action_jump_mean": {
             t: float(jump_max[:, i][jump_max[:, i] > 0].mean()) if (jump_max[:, i] > 0).any() else 0.0
             for i, t in enumerate(TRANSITIONS)
@@ -117,4 +154,65 @@ def evaluate(
     }
     if record:
         out["trajectory"] = {k: np.stack(v) for k, v in traj.items()}
+    return out
+
+
+#: the matrix's conditions: (disturbance, Table 2 factor)
+CONDITIONS: dict[str, tuple[str, float]] = {
+    "nominal": ("none", 1.0),
+    "disturbed": ("table2", 1.0),
+    "disturbed_2x": ("table2", 2.0),
+}
+
+
+def _mean_cells(cells: list[dict[str, Any]]) -> dict[str, Any]:
+    """Average of per-seed cells (same episodes each): numbers and lists/dicts of numbers elementwise."""
+    out: dict[str, Any] = {}
+    for k, v in cells[0].items():
+        vals = [c[k] for c in cells]
+        if isinstance(v, bool) or k in ("seed", "variant", "disturb"):
+            continue
+        if isinstance(v, int | float):
+            out[k] = float(np.nanmean(vals)) if k != "landed" else int(sum(vals))
+        elif isinstance(v, dict):
+            out[k] = {kk: (np.nanmean([c[k][kk] for c in cells], axis=0).round(6).tolist()) for kk in v}
+    out["episodes"] = int(sum(c["episodes"] for c in cells))
+    out["seeds"] = [c["seed"] for c in cells]
+    out["success_rate_per_seed"] = [c["success_rate"] for c in cells]
+    return out
+
+
+def evaluate_matrix(
+    controller_dir: Path,
+    params: Params,
+    *,
+    variants: tuple[str, ...] = VARIANTS,
+    corrector_dirs: dict[str, Path] | None = None,
+    progress: Any = None,
+) -> dict[str, dict[str, dict[str, Any]]]:
+    """Every variant x condition (:data:`CONDITIONS`) on each of ``evaluate.seeds`` (``evaluate.episodes``
+    envs each, the same starts for every variant): ``{variant: {condition: cell}}``, each cell the
+    per-seed mean of :func:`evaluate`'s figures plus ``success_rate_per_seed``."""
+    ev = params.evaluate
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for v in variants:
+        out[v] = {}
+        for cond, (disturb, scale) in CONDITIONS.items():
+            cells = [
+                evaluate(
+                    controller_dir,
+                    params,
+                    variant=v,
+                    disturb=disturb,
+                    disturb_scale=scale,
+                    episodes=ev.episodes,
+                    seed=s,
+                    max_time=ev.max_time,
+                    corrector_dir=(corrector_dirs or {}).get(v),
+                )  # fmt: skip
+                for s in ev.seeds
+            ]
+            out[v][cond] = _mean_cells(cells)
+            if progress is not None:
+                progress(v, cond, out[v][cond])
     return out

@@ -171,8 +171,9 @@ def harvest(
                 "(every kept window is complete)",
                 f"- seed: {seed}; envs: {num_envs}; source experts: {controller_dir} "
                 f"(params hashes {report['experts']})",
-                "- teacher: `teacher.correction` = (1 - k/K) a_diff, a cross-fade from the outgoing to the "
-                "incoming expert over the K-step window",
+                "- teacher: `teacher.correction` = (1 - k/R) a_diff at the k-th step after the switch while "
+                f"k < R = {int(params.corrector.teacher.ramp_steps[t])} (corrector.teacher.ramp_steps), "
+                "else 0: a short ramp from the outgoing to the incoming expert",
                 "",
                 feature_table(),
             ]

@@ -16,7 +16,7 @@ A_OUT = "action.outgoing"  # outgoing expert's action a^1 (6)
 A_IN = "action.incoming"  # incoming (selected) expert's action a^2 (6)
 A_DIFF = "action.diff"  # a_diff = a_out - a_in (6)
 A_SELECT = "action.select"  # a_select = pi_n(s_t) (6)
-TEACHER = "teacher.correction"  # BC label: (1 - alpha) a_diff (6)
+TEACHER = "teacher.correction"  # BC label: a ramp of a_diff after the switch (6)
 REWARD = "next.reward"  # phase reward of the incoming phase (1)
 DONE = "next.done"  # last frame of the window (1)
 COMPLETE = "window.complete"  # the window ran its full length without a fall (1)
@@ -47,7 +47,7 @@ DESCRIPTIONS: dict[str, str] = {
     A_IN: "incoming expert's action a^2",
     A_DIFF: "a_diff = a^1 - a^2 (Eq. 4)",
     A_SELECT: "selected expert's action a_select (Eq. 5, 7)",
-    TEACHER: "BC teacher correction (1 - k/K) a_diff: cross-fade from the outgoing to the incoming expert",
+    TEACHER: "BC teacher correction (1 - k/R) a_diff for k < R steps after the switch, else 0 (short ramp)",
     REWARD: "phase reward of the incoming phase after the step",
     DONE: "last frame of the window",
     COMPLETE: "the window ran its full length without a fall",

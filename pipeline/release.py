@@ -106,3 +106,40 @@ def release_experts(
         lines.append(f"- **{phase}** ({ok}: {BARS[phase]}): {figures}")
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
     return results
+
+
+CORRECTOR_FILES = ("model.zip", "meta.json", "curve.csv", "vecnormalize.pkl", "timing.json")
+
+
+def release_corrector(src: Path, dst: Path) -> None:
+    """Copy ``src/{bc,rl}`` (trained correctors) into ``dst`` with a model card."""
+    for v in ("bc", "rl"):
+        if not (src / v / "model.zip").exists():
+            raise JumpError(f"no trained corrector at {src / v}")
+    lines = [
+        "# Released skill-transition correctors",
+        "",
+        "SB3 PPO policies (pipeline/corrector.py: transition encoder on [a_diff, s_switch], robot-state",
+        "encoder on [a_select, s_t], action model -> a_trans), open with `PPO.load(.../model.zip)` or",
+        "`pipeline.corrector.load_corrector`; judge with",
+        "`jump evaluate --controller models/release --variant bc|rl --disturb none|table2 --seed 1`.",
+        "",
+    ]
+    for v in ("bc", "rl"):
+        (dst / v).mkdir(parents=True, exist_ok=True)
+        for f in CORRECTOR_FILES:
+            if (src / v / f).exists():
+                shutil.copy(src / v / f, dst / v / f)
+        meta = json.loads((src / v / "meta.json").read_text())
+        wall = read_wall_s(src / v)
+        keys = ("seed", "max_correction", "extra_inputs", "epochs", "val_loss", "timesteps", "disturb_scale",
+                "imitation_weight", "success_bonus")  # fmt: skip
+        figures = ", ".join(f"{k} {meta[k]}" for k in keys if k in meta)
+        lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
+    lines += [
+        "",
+        "The RL corrector trained on push-off starts with Table 2 disturbances x U(disturb_scale), from the",
+        "training seed above; every evaluation seed (0, 1, 2, ...) differs from it, so no evaluated start",
+        "was seen in training.",
+    ]
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")

@@ -35,7 +35,9 @@ def test_evaluate_cell(tmp_path, disturb):
 def test_same_seed_same_starts_for_every_variant(params):
     experts = load_experts(RELEASE)
     a = ComposedController(experts, params, num_envs=6, seed=4)
-    b = ComposedController(experts, params, num_envs=6, seed=4, corrector=lambda o, r: np.zeros((len(o), 6)))
+    b = ComposedController(
+        experts, params, num_envs=6, seed=4, corrector=lambda inp: np.zeros((len(inp.state), 6))
+    )
     np.testing.assert_array_equal(a.state, b.state)
     d = ComposedController(experts, params, num_envs=6, seed=4, disturb="table2")
     assert not np.array_equal(a.state, d.state)

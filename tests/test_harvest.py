@@ -52,7 +52,8 @@ def test_exact_counts_and_three_loaders(harvested, t):
     assert set(K.FEATURES) <= set(table.column_names)
     tid = np.array(table.column(K.TRANSITION_ID).to_pylist()).ravel()
     assert (tid == ["t31", "t12", "t23"].index(t)).all()
-    # a_diff = a_out - a_in, the teacher starts at a_diff and fades out, done on the last frame
+    # a_diff = a_out - a_in; the teacher is a ramp (1 - k/R) a_diff over the first R - 1 frames, then
+    # 0 (R = corrector.teacher.ramp_steps); done on the last frame
     a_out = np.array(table.column(K.A_OUT).to_pylist())
     a_in = np.array(table.column(K.A_IN).to_pylist())
     np.testing.assert_allclose(np.array(table.column(K.A_DIFF).to_pylist()), a_out - a_in, atol=1e-6)
@@ -61,6 +62,13 @@ def test_exact_counts_and_three_loaders(harvested, t):
     first = np.flatnonzero(np.r_[True, ep[1:] != ep[:-1]])
     last = np.r_[first[1:] - 1, len(ep) - 1]
     np.testing.assert_allclose(teach[last], 0.0, atol=1e-6)
+    from pipeline.config import load_params
+
+    ramp = int(load_params(ROOT / "params.yaml").corrector.teacher.ramp_steps[t])
+    a_diff = a_out - a_in
+    k = np.arange(len(ep)) - first[np.searchsorted(first, np.arange(len(ep)), side="right") - 1] + 1
+    w = np.where(k < ramp, 1.0 - k / max(ramp, 1), 0.0)
+    np.testing.assert_allclose(teach, w[:, None] * a_diff, atol=1e-5)
     done = np.array(table.column(K.DONE).to_pylist()).ravel()
     assert done[last].all() and done.sum() == WINDOWS
     card = (root / "README.md").read_text()

@@ -66,7 +66,7 @@ def write_json(path: Path, obj: Any) -> None:
 
 # The command groups: importing each module registers its commands on ``app`` (``jump --help``
 # lists the top-level commands in this order, then the sub-groups env, bench, data).
-from pipeline.cli import env, bench, experts, data, evaluate  # noqa: E402, F401, I001
+from pipeline.cli import env, bench, experts, data, corrector, evaluate  # noqa: E402, F401, I001
 
 
 def main() -> None:  # pragma: no cover

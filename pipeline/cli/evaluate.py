@@ -69,8 +69,14 @@ def rollout_cmd(
 @user_errors
 def evaluate_cmd(
     controller: Path = typer.Option(Path("models/release"), help="Folder with pushoff/, flight/, landing/."),
-    variant: str = typer.Option("hard", help="Controller variant: hard (no corrector)."),
+    variant: str = typer.Option(
+        "hard", help="hard (no corrector), teacher (the BC label as an oracle), bc or rl (trained corrector)."
+    ),
+    corrector: Path | None = typer.Option(
+        None, help="Corrector folder for bc / rl (default: <controller>/corrector/<variant>)."
+    ),
     disturb: str = typer.Option("none", help="none or table2 (the paper's initial-state errors)."),
+    scale: float = typer.Option(1.0, help="Disturbance = Table 2 x this (with --disturb table2)."),
     episodes: int = typer.Option(100, help="Envs, one jump cycle each."),
     seed: int = typer.Option(0, help="Seed of the start states (same for every variant)."),
     out: Path | None = typer.Option(None, help="Write the JSON cell here."),
@@ -82,8 +88,17 @@ def evaluate_cmd(
 
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
+    if scale < 0:
+        raise JumpError(f"--scale must be >= 0, got {scale}")
     res = evaluate(
-        controller, load_params(params), variant=variant, disturb=disturb, episodes=episodes, seed=seed
+        controller,
+        load_params(params),
+        variant=variant,
+        disturb=disturb,
+        episodes=episodes,
+        seed=seed,
+        corrector_dir=corrector,
+        disturb_scale=scale,
     )
     console.print_json(json.dumps(res))
     if out:

@@ -1,0 +1,126 @@
+"""``jump train-corrector bc|rl`` and ``jump release-corrector``: the skill-transition corrector."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from pipeline.cli import PARAMS_OPT, app, console, user_errors
+from pipeline.errors import JumpError
+
+corrector_app = typer.Typer(
+    help="Train the skill-transition corrector: behaviour cloning, then PPO fine-tuning.",
+    no_args_is_help=True,
+)
+app.add_typer(corrector_app, name="train-corrector")
+
+CONTROLLER_OPT = typer.Option(
+    Path("models/experts"), help="Folder with the experts pushoff/, flight/, landing/."
+)
+
+
+def _bar(label: str, total: int, unit: str):
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    bar = Progress(
+        TextColumn(f"[bold]{label}[/]"),
+        BarColumn(),
+        TextColumn("{task.completed:,.0f}/{task.total:,.0f} " + unit),
+        TextColumn("{task.fields[info]}"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+    )
+    return bar, bar.add_task(label, total=total, info="")
+
+
+@corrector_app.command("bc")
+@user_errors
+def bc_cmd(
+    data: Path = typer.Option(Path("data/transitions"), help="Root of the t31, t12, t23 datasets."),
+    controller: Path = CONTROLLER_OPT,
+    out: Path = typer.Option(Path("models/corrector/bc"), help="Corrector folder to write."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    epochs: int = typer.Option(0, help="Override the profile's epochs (0: profile)."),
+    seed: int | None = typer.Option(None, help="Seed (default: params seed)."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Behaviour cloning of the teacher label on the harvested LeRobot datasets."""
+    from pipeline.config import load_params
+    from pipeline.corrector_train import train_bc
+    from pipeline.harvest import load_experts
+
+    p = load_params(params)
+    if epochs < 0:
+        raise JumpError(f"--epochs must be >= 0, got {epochs}")
+    bc = p.corrector.bc
+    n = epochs or p.profile_value(bc.epochs_smoke, bc.epochs_full, profile)
+    bar, task = _bar("bc", n, "epochs")
+    with bar:
+        meta = train_bc(
+            data,
+            load_experts(controller),
+            p,
+            out,
+            epochs=n,
+            seed=p.seed if seed is None else seed,
+            progress=lambda e, row: bar.update(
+                task, completed=e, info=f"train {row['train_loss']:.4f} val {row['val_loss']:.4f}"
+            ),
+        )
+    per = ", ".join(f"{t} {v:.4f}" for t, v in meta["val_loss_per_transition"].items())
+    console.print(f"bc: validation loss {meta['val_loss']:.4f} ({per}) in {meta['wall_s']:.0f} s -> {out}")
+
+
+@corrector_app.command("rl")
+@user_errors
+def rl_cmd(
+    bc: Path = typer.Option(Path("models/corrector/bc"), help="The BC corrector to start from."),
+    controller: Path = CONTROLLER_OPT,
+    out: Path = typer.Option(Path("models/corrector/rl"), help="Corrector folder to write."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    timesteps: int = typer.Option(0, help="Override the profile's timesteps (0: profile)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint if it exists."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """PPO fine-tuning of the corrector on disturbed jump cycles (Table 2 x corrector.rl.disturb_scale)."""
+    from pipeline.config import load_params
+    from pipeline.corrector_train import train_rl
+    from pipeline.harvest import load_experts
+
+    p = load_params(params)
+    if timesteps < 0:
+        raise JumpError(f"--timesteps must be >= 0, got {timesteps}")
+    rl = p.corrector.rl
+    total = timesteps or p.profile_value(rl.timesteps_smoke, rl.timesteps_full, profile)
+    bar, task = _bar("rl", total, "steps")
+    with bar:
+        meta = train_rl(
+            bc,
+            load_experts(controller),
+            p,
+            out,
+            total_timesteps=total,
+            resume=resume,
+            progress=lambda s, row: bar.update(
+                task, completed=s, info=f"R {row['reward_mean']:.3f} cycle succ {row['success_rate']:.2f}"
+            ),
+        )
+    console.print(
+        f"rl: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s "
+        f"({meta['steps_per_s']:,.0f} steps/s) -> {out}"
+    )
+
+
+@app.command("release-corrector")
+@user_errors
+def release_corrector_cmd(
+    src: Path = typer.Option(Path("models/corrector"), help="Trained correctors (bc/, rl/)."),
+    dst: Path = typer.Option(Path("models/release/corrector"), help="Release folder (tracked in git)."),
+) -> None:
+    """Copy the trained correctors (bc, rl) into the release folder with a model card."""
+    from pipeline.release import release_corrector
+
+    release_corrector(src, dst)
+    console.print(f"wrote {dst}/MODEL_CARD.md")

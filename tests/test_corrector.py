@@ -1,0 +1,166 @@
+"""The skill-transition corrector: its inputs, the teacher label, BC and RL end to end on a tiny
+budget (CleanRL style), resume after a kill, PPO.load, and `jump evaluate --variant`."""
+
+import dataclasses
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pipeline.composed import ComposedController
+from pipeline.corrector import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
+from pipeline.harvest import load_experts
+from tests.conftest import RELEASE, ROOT
+
+JUMP = str(Path(sys.executable).with_name("jump"))
+
+
+def jump(*args, check=True):
+    return subprocess.run([JUMP, *args], cwd=ROOT, capture_output=True, text=True, check=check)
+
+
+@pytest.fixture(scope="module")
+def fast_params(tmp_path_factory):
+    """params.yaml with RL checkpoints every update (for the kill test)."""
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["rl"]["checkpoint_every"] = 1
+    path = tmp_path_factory.mktemp("cparams") / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return path
+
+
+@pytest.fixture(scope="module")
+def bc_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("corr")
+    data = root / "transitions"
+    jump("harvest", "--controller", str(RELEASE), "--out", str(data), "--windows", "4", "--envs", "20")
+    out = root / "bc"
+    r = jump("train-corrector", "bc", "--data", str(data), "--controller", str(RELEASE), "--out", str(out),
+             "--epochs", "3")  # fmt: skip
+    assert "validation loss" in r.stdout
+    return out
+
+
+def test_inputs_are_the_papers_28_plus_28_and_the_extras():
+    rng = np.random.default_rng(0)
+    a_diff, s_sw, a_sel, s = (
+        rng.normal(size=(4, 6)),
+        rng.normal(size=(4, 22)),
+        rng.normal(size=(4, 6)),
+        rng.normal(size=(4, 22)),
+    )  # noqa: E501
+    t, k, K = np.array([0, 1, 2, 1]), np.array([0, 10, 50, 49]), np.array([20, 50, 100, 50])
+    paper = corrector_obs(a_diff, s_sw, a_sel, s, t, k, K, extra_inputs=False)
+    assert paper.shape == (4, TRANS_DIM + ROBOT_DIM) == (4, 56) and obs_dim(False) == 56
+    np.testing.assert_allclose(paper[:, :6], a_diff, rtol=1e-6)  # o_trans = [a_diff, s_switch]
+    np.testing.assert_allclose(paper[:, 6:28], s_sw, rtol=1e-6)
+    np.testing.assert_allclose(paper[:, 28:34], a_sel, rtol=1e-6)  # o_robot = [a_select, s_t]
+    np.testing.assert_allclose(paper[:, 34:56], s, rtol=1e-6)
+    ext = corrector_obs(a_diff, s_sw, a_sel, s, t, k, K, extra_inputs=True)
+    assert ext.shape == (4, 56 + EXTRA_DIM)
+    np.testing.assert_allclose(ext[:, 56], k / K, rtol=1e-6)
+    np.testing.assert_array_equal(ext[:, 57:60].argmax(1), t)
+    assert (ext[:, 60] == 1).all()
+    out = corrector_obs(
+        a_diff, s_sw, a_sel, s, t, k, K, extra_inputs=True, in_window=np.array([1, 0, 1, 0], bool)
+    )
+    assert (out[1, :28] == 0).all() and (out[1, 56:] == 0).all() and (out[1, 28:56] != 0).all()
+
+
+def test_teacher_is_a_short_ramp_after_each_switch(params):
+    ctl = ComposedController(load_experts(RELEASE), params, num_envs=3, seed=0)
+    ctl.win_step[:] = [[0, 1, -1], [2, -1, 5], [-1, 0, 99]]
+    ctl.ramp_steps = np.array([3, 2, 0])
+    a_diff = np.ones((3, 3, 6))
+    w = ctl.teacher_correction(a_diff, ctl.win_step >= 0)[..., 0]
+    # k = win_step + 1; label (1 - k/R) a_diff while k < R
+    np.testing.assert_allclose(w, [[2 / 3, 0, 0], [0, 0, 0], [0, 0.5, 0]])
+
+
+def test_teacher_with_no_ramp_is_hard_switching(params):
+    """The oracle corrector with every ramp 0 adds nothing: exactly the hard-switching cycle."""
+    from pipeline.evaluate import evaluate
+
+    zero = dataclasses.replace(
+        params,
+        corrector=dataclasses.replace(
+            params.corrector,
+            teacher=dataclasses.replace(
+                params.corrector.teacher, ramp_steps=dict.fromkeys(("t31", "t12", "t23"), 0.0)
+            ),  # noqa: E501
+        ),
+    )
+    a = evaluate(RELEASE, zero, variant="hard", disturb="table2", episodes=8, seed=5)
+    b = evaluate(RELEASE, zero, variant="teacher", disturb="table2", episodes=8, seed=5)
+    for k in ("success_rate", "apex_m_mean", "landing_x_m_mean"):
+        assert a[k] == b[k] or (np.isnan(a[k]) and np.isnan(b[k]))
+    assert all(v == 0 for t in b["correction_abs_mean_per_joint"].values() for v in t)
+
+
+def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
+    from stable_baselines3 import PPO
+
+    from pipeline.corrector import TransitionFeatures
+
+    meta = json.loads((bc_dir / "meta.json").read_text())
+    assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23"}
+    assert all(np.isfinite(v) for v in meta["val_loss_per_transition"].values())
+    rows = (bc_dir / "curve.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3 and rows[0].startswith("epoch,train_loss,val_loss")
+    model = PPO.load(bc_dir / "model.zip", device="cpu")
+    fe = model.policy.features_extractor
+    assert isinstance(fe, TransitionFeatures) and model.observation_space.shape == (61,)
+    assert not np.allclose(fe.obs_std.numpy(), 1.0)  # the input normalisation travels with the weights
+
+
+def test_rl_resumes_after_a_kill_and_moves_the_weights(bc_dir, tmp_path, fast_params):
+    from pipeline.corrector import load_corrector
+
+    out = tmp_path / "rl"
+    cmd = ["train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+           "--timesteps", "32000", "--params", str(fast_params)]  # fmt: skip
+    proc = subprocess.Popen([JUMP, *cmd], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    meta = out / "checkpoint" / "meta.json"
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        if meta.exists() and json.loads(meta.read_text())["timesteps"] >= 12800:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed_at = json.loads(meta.read_text())["timesteps"]
+    assert 0 < killed_at < 32000
+    jump(*cmd, "--resume")
+    final = json.loads((out / "meta.json").read_text())
+    assert final["timesteps"] == 32000 and final["stage"] == "rl"
+    steps = [int(r.split(",")[1]) for r in (out / "curve.csv").read_text().splitlines()[1:]]
+    assert steps == list(range(6400, 32001, 6400))
+    assert not (out / "checkpoint").exists()
+    w0 = load_corrector(bc_dir).model.policy.state_dict()
+    w1 = load_corrector(out).model.policy.state_dict()
+    assert any(not np.allclose(w0[k].numpy(), w1[k].numpy()) for k in w0)
+    np.testing.assert_array_equal(w0["features_extractor.obs_std"], w1["features_extractor.obs_std"])
+
+
+@pytest.mark.parametrize("variant", ["teacher", "bc"])
+def test_evaluate_variant_reports_corrections_per_joint(variant, bc_dir, tmp_path):
+    out = tmp_path / "cell.json"
+    extra = ["--corrector", str(bc_dir)] if variant == "bc" else []
+    jump("evaluate", "--controller", str(RELEASE), "--variant", variant, *extra, "--episodes", "6",
+         "--seed", "1", "--out", str(out))  # fmt: skip
+    res = json.loads(out.read_text())
+    corr = res["correction_abs_mean_per_joint"]
+    assert set(corr) == {"t31", "t12", "t23"} and all(len(v) == 6 for v in corr.values())
+    assert max(max(v) for v in corr.values()) > 0  # it did correct somewhere
+
+
+def test_missing_corrector_is_one_clear_error(tmp_path):
+    r = jump("evaluate", "--controller", str(RELEASE), "--variant", "rl", "--corrector", str(tmp_path),
+             "--episodes", "2", check=False)  # fmt: skip
+    assert r.returncode == 2 and "no corrector" in r.stderr and "Traceback" not in r.stderr
