@@ -150,6 +150,29 @@ stages:
     outs:
       - data/transitions
 
+  search_teacher:
+    cmd: python -m stages.search_teacher
+    deps:
+      - stages/search_teacher.py
+      - pipeline/search_teacher.py
+      - pipeline/composed.py
+      - pipeline/transitions.py
+      - pipeline/datasets.py
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - profile
+      - env
+      - phases
+      - transitions
+      - disturbance
+      - corrector.search
+      - corrector.net.max_correction
+      - corrector.rl.disturb_scale
+    outs:
+      - data/search
+
   train_corrector_bc:
     cmd: python -m stages.train_corrector_bc
     deps:
@@ -159,6 +182,7 @@ stages:
       - pipeline/corrector_env.py
       - pipeline/composed.py
       - data/transitions
+      - data/search
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing

@@ -168,6 +168,9 @@ transitions:
   settle_min_time: 0.5           # ... at least this long after the 2->3 switch (s) ...
   settle_max_height: 1.78        # ... with the top no higher than this (crouched, ready to push)
   windows: {t31: 0.2, t12: 0.5, t23: 1.0}  # s after each switch (paper: 0.2, 0.5, 1.0)
+  # the cycle starts with a 3 -> 1 switch (the robot starts crouched, where a landing ends), so the
+  # first push-off has its t31 window like every later one: where Table 2's start errors can be met
+  start_window: true
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.
@@ -180,6 +183,11 @@ disturbance:
 corrector:
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
     ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
+  search:                 # the start's window: labels found by search on copies of the start
+    grid: [-0.6, -0.3, 0.0, 0.3, 0.6]      # j3, j4 candidates x max_correction (24 + zero)
+    starts_smoke: 20
+    starts_full: 1000
+    seed: 50000           # searched starts: seeds 50000, 50001, ... (one per 100 envs)
   net:
     transition_encoder: [64, 64]   # on o_trans = [a_diff, s_switch] (28)
     robot_encoder: [64, 64]        # on o_robot = [a_select, s_t] (28) (+ 5 extra inputs)
@@ -189,26 +197,29 @@ corrector:
     log_std_init: -1.6    # exploration of PPO fine-tuning, in output units
   bc:
     epochs_smoke: 2
-    epochs_full: 60
+    epochs_full: 20        # 60 overfits the search labels (validation loss up, Table 2 0.40 against 0.465)
     batch_size: 256
     learning_rate: 0.001
     weight_decay: 0.0
     val_fraction: 0.15
   rl:
     timesteps_smoke: 6400
-    timesteps_full: 6000000
+    timesteps_full: 5000000
     num_envs: 100
     seed: 7919            # training starts; evaluation seeds are 0, 1, 2, ... (never this)
     disturb_scale: [0.0, 1.5]   # Table 2 x U(0, 1.5) per training start
     imitation_weight: 1.0 # R_trans = R_phase + w R_imitation
     success_bonus: 50.0   # once, when the jump cycle completes (extension)
-    max_steps: 600        # 6 s, the evaluation's limit
+    max_steps: 300        # 3 s (a cycle takes ~1.4 s); the evaluation allows 6 s
+    end_bonus: true       # at success, the step reward for each step left to max_steps (extension)
+    touchdown_bonus: 20.0 # at the first touchdown: x exp(-omega |CoM - foot|_xy^2) (extension)
+    touchdown_omega: 100.0  # 1/m^2: 0.08 m off -> 0.5 (landings that far off settle half the time)
     checkpoint_every: 10
     ppo:
       n_steps: 64
-      batch_size: 1600
-      n_epochs: 5
-      learning_rate: 0.0001
+      batch_size: 800       # 8 minibatches x 10 epochs = 80 gradient steps per 6,400 samples
+      n_epochs: 10
+      learning_rate: 0.0003
       gamma: 0.99
       gae_lambda: 0.95
       clip_range: 0.2

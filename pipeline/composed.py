@@ -45,6 +45,8 @@ class CorrectorInput:
     win_step: np.ndarray  # (m,) 0-based step inside the window
     window_steps: np.ndarray  # (m,) length of that window in steps
     teacher: np.ndarray  # (m, 6) the BC label at this step
+    env: np.ndarray  # (m,) env index
+    start: np.ndarray  # (m,) bool: the start's t31 window (transitions.start_window), no switch
 
 
 #: corrector(CorrectorInput of m envs) -> a_trans (m, 6)
@@ -199,12 +201,24 @@ class ComposedController:
         return qpos, qvel, clearance
 
     def _clear(self, ids: np.ndarray) -> None:
+        """A new cycle in envs ``ids`` (their state already written)."""
         self.phase[ids] = 1
         self.t_phase[ids] = 0.0
         self.win_step[ids] = -1
         self.s_switch[ids] = 0.0
         self.prev_action[ids] = 0.0
         self.alive[ids] = True
+        self.landed[ids] = False
+        self.settled[ids] = False
+        if self.cfg.start_window:  # the start is a 3 -> 1 switch (transitions.start_window)
+            self.win_step[ids, 0] = 0
+            self.s_switch[ids, 0] = self.sim.state(ids)
+
+    def cycle_done(self, rec: StepRecord) -> np.ndarray:
+        """(N,) envs whose jump cycle completed with this step: the t31 window of the cycle's 3 -> 1
+        switch (after its landing; not the start's window) has run its full length, no fall or blow-up."""
+        last = rec.win_open[:, 0] & (rec.win_step[:, 0] + 1 == self.window_steps[0])
+        return self.settled & last & ~rec.fall & ~rec.blowup
 
     def reset(self) -> np.ndarray:
         """Start every env at its first push-off start state."""
@@ -216,8 +230,11 @@ class ComposedController:
         self.s_switch = np.zeros((n, 3, S.STATE_DIM))
         self.prev_action = np.zeros((n, 6))
         self.alive = np.ones(n, bool)
+        self.landed = np.zeros(n, bool)  # this cycle has switched 2 -> 3
+        self.settled = np.zeros(n, bool)  # ... and 3 -> 1
         ids = np.arange(n)
         self.sim.set_state(ids, *self.start_states(ids, self.episode))
+        self._clear(ids)
         self.state = self.sim.state()
         return self.state
 
@@ -271,6 +288,8 @@ class ComposedController:
                 other = m & ~same
                 if other.any():
                     a_in[other, t] = self.experts[dst].act(s[other])
+        start = win_open[:, 0] & ~self.settled  # the start's t31 window: no expert hands over
+        a_out[start, 0] = a_in[start, 0]
         a_diff = np.where(win_open[..., None], a_out - a_in, 0.0)
         teacher = self.teacher_correction(a_diff, win_open)
         active = self.active_window()
@@ -285,6 +304,8 @@ class ComposedController:
             win_step=self.win_step[idx, t],
             window_steps=self.window_steps[t],
             teacher=teacher[idx, t],
+            env=idx,
+            start=(t == 0) & ~self.settled[idx],
         )
         return Observation(a_sel, win_open, a_out, a_in, a_diff, teacher, active, idx, inp)
 
@@ -353,6 +374,8 @@ class ComposedController:
         self.t_phase[sw] = 0.0
         self.win_step[sw, tid[sw]] = 0
         self.s_switch[sw, tid[sw]] = s2[sw]
+        self.landed |= tid == 2
+        self.settled |= tid == 0
         rec.switched = tid
         self.alive &= ~(fall | blowup)
         self.prev_action = a_fin

@@ -270,6 +270,9 @@ class CorrectorPPOConfig:
     vf_coef: float
     max_grad_norm: float
     norm_reward: bool
+    #: generalised state-dependent exploration (SB3 gSDE): noise smooth in time, not white per step
+    use_sde: bool = False
+    sde_sample_freq: int = -1
 
 
 @dataclass(frozen=True)
@@ -284,11 +287,30 @@ class RLConfig:
     max_steps: int  # per episode (one jump cycle)
     checkpoint_every: int
     ppo: CorrectorPPOConfig
+    #: at a completed cycle, the step reward is paid once more for every step left to max_steps
+    #: (extension, as the experts' end_bonus): without it, hopping on until the time limit pays more
+    #: than settling, since every step reward is positive
+    end_bonus: bool = True
+    #: shaping (extension): at the cycle's first touchdown, touchdown_bonus x
+    #: exp(-touchdown_omega |CoM - foot|_xy^2); that offset decides the landing (docs/experiments.md)
+    touchdown_bonus: float = 0.0
+    touchdown_omega: float = 100.0
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    """The search-based teacher of the start's window (pipeline/search_teacher.py)."""
+
+    grid: tuple[float, ...]  # candidate values of j3, j4 in units of max_correction
+    starts_smoke: int
+    starts_full: int
+    seed: int  # of the searched starts; disjoint from the evaluation and RL seeds
 
 
 @dataclass(frozen=True)
 class CorrectorConfig:
     teacher: TeacherConfig
+    search: SearchConfig
     net: CorrectorNetConfig
     bc: BCConfig
     rl: RLConfig

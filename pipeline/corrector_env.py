@@ -71,6 +71,7 @@ class CorrectorEnv(VecEnv):
         self._actions: np.ndarray | None = None
         self._obs: Observation | None = None
         self.steps = np.zeros(num_envs, np.int64)
+        self.touched = np.zeros(num_envs, bool)  # this cycle's first touchdown has happened
         self.stats = CycleStats()
 
     # ------------------------------------------------------------------ observations
@@ -96,6 +97,7 @@ class CorrectorEnv(VecEnv):
     def reset(self) -> np.ndarray:
         self.ctl.reset()
         self.steps[:] = 0
+        self.touched[:] = False
         return self._observe()
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -111,9 +113,19 @@ class CorrectorEnv(VecEnv):
         imitation = np.exp(-np.sum((rec.a_select - rec.a_final) ** 2, axis=1))
         reward = rec.reward + self.rl.imitation_weight * imitation
         failed = rec.fall | rec.blowup
-        success = rec.win_open[:, 0] & (rec.win_step[:, 0] + 1 == ctl.window_steps[0]) & ~failed
+        success = ctl.cycle_done(rec)
         truncated = (self.steps >= self.rl.max_steps) & ~failed & ~success
-        reward = reward + np.where(success, self.rl.success_bonus, 0.0)
+        bonus = self.rl.success_bonus + (
+            np.maximum(self.rl.max_steps - self.steps, 0) * reward if self.rl.end_bonus else 0.0
+        )
+        reward = reward + np.where(success, bonus, 0.0)
+        if self.rl.touchdown_bonus:
+            td = ctl.landed & ~self.touched & (ctl.sim.foot_min_z() < self.params.env.foot_contact_eps)
+            self.touched |= td
+            off2 = np.sum(ctl.sim.kinematics().com_foot_xy() ** 2, axis=1)
+            reward = reward + np.where(
+                td, self.rl.touchdown_bonus * np.exp(-self.rl.touchdown_omega * off2), 0.0
+            )
         reward[rec.blowup] = 0.0
         done = failed | success | truncated
         self.stats.add_step(reward, in_win, rec.a_trans, rec.active)
@@ -134,6 +146,7 @@ class CorrectorEnv(VecEnv):
         self.stats.add_episodes(success[ids], failed[ids], self.steps[ids])
         ctl.respawn(ids)
         self.steps[ids] = 0
+        self.touched[ids] = False
         return self._observe(), reward.astype(np.float32), done, infos
 
     # ------------------------------------------------------------------ VecEnv plumbing

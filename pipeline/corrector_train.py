@@ -39,7 +39,7 @@ from pipeline.errors import JumpError
 from pipeline.experts import TIMING_FILE, save_model
 from pipeline.transitions import TRANSITIONS
 
-BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in TRANSITIONS))
+BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
 RL_FIELDS = (
     "update",
     "timesteps",
@@ -70,6 +70,8 @@ def make_corrector_ppo(env: Any, params: Params, seed: int) -> PPO:
         ent_coef=p.ent_coef,
         vf_coef=p.vf_coef,
         max_grad_norm=p.max_grad_norm,
+        use_sde=p.use_sde,
+        sde_sample_freq=p.sde_sample_freq,
         policy_kwargs=policy_kwargs(params.corrector.net),
         seed=seed,
         device="cpu",
@@ -113,9 +115,18 @@ def _finish(out_dir: Path, write: Any) -> None:
 
 
 # --------------------------------------------------------------------------- behaviour cloning
-def load_frames(data_root: Path, params: Params) -> dict[str, dict[str, np.ndarray]]:
-    """Per transition: corrector inputs ``x`` (n, D), BC targets ``y`` (n, 6) and ``episode`` (n,),
-    read from ``data_root/{t31,t12,t23}`` with ``datasets`` (the LeRobot parquet files)."""
+def dataset_roots(data_root: Path, search_root: Path | None = None) -> list[Path]:
+    """The BC datasets: ``data_root/{t31,t12,t23}`` and, when given, the search labels
+    ``search_root/start`` (pipeline/search_teacher.py)."""
+    roots = [Path(data_root) / t for t in TRANSITIONS]
+    if search_root is not None:
+        roots.append(Path(search_root) / "start")
+    return roots
+
+
+def load_frames(roots: list[Path], params: Params) -> dict[str, dict[str, np.ndarray]]:
+    """Per dataset (keyed by its folder name): corrector inputs ``x`` (n, D), BC targets ``y`` (n, 6)
+    and ``episode`` (n,), read with ``datasets`` from the LeRobot parquet files."""
     import datasets
 
     from pipeline.datasets import verify_dataset
@@ -123,27 +134,27 @@ def load_frames(data_root: Path, params: Params) -> dict[str, dict[str, np.ndarr
     datasets.disable_progress_bars()
     dt = params.env.control_dt
     net = params.corrector.net
+    steps = np.array([round(params.transitions.windows[t] / dt) for t in TRANSITIONS])
     out = {}
-    for t_idx, t in enumerate(TRANSITIONS):
-        root = Path(data_root) / t
+    for root in roots:
         verify_dataset(root)
         files = sorted(str(p) for p in (root / "data").glob("*/*.parquet"))
         ds = datasets.load_dataset("parquet", data_files=files, split="train").with_format("numpy")
         col = lambda k, ds=ds: np.asarray(ds[k], np.float64)  # noqa: E731
         n = len(ds)
-        k = np.rint(col(K.TIME_SINCE_SWITCH).reshape(n) / dt)
+        tid = col(K.TRANSITION_ID).reshape(n).astype(np.int64)
         x = corrector_obs(
             col(K.A_DIFF),
             col(K.S_SWITCH),
             col(K.A_SELECT),
             col(K.STATE),
-            np.full(n, t_idx),
-            k,
-            np.full(n, round(params.transitions.windows[t] / dt)),
+            tid,
+            np.rint(col(K.TIME_SINCE_SWITCH).reshape(n) / dt),
+            steps[tid],
             extra_inputs=net.extra_inputs,
         )
         y = np.clip(col(K.TEACHER) / net.max_correction, -1.0, 1.0).astype(np.float32)
-        out[t] = {"x": x, "y": y, "episode": np.asarray(ds["episode_index"]).reshape(n)}
+        out[root.name] = {"x": x, "y": y, "episode": np.asarray(ds["episode_index"]).reshape(n)}
     return out
 
 
@@ -163,7 +174,7 @@ def split_by_episode(
 
 
 def train_bc(
-    data_root: Path,
+    roots: list[Path],
     experts: dict[int, Any],
     params: Params,
     out_dir: Path,
@@ -180,7 +191,7 @@ def train_bc(
     torch.set_num_threads(1)
     t0 = time.perf_counter()
     cfg = params.corrector.bc
-    frames = load_frames(Path(data_root), params)
+    frames = load_frames([Path(r) for r in roots], params)
     train_m, val_m = split_by_episode(frames, cfg.val_fraction, seed)
     xs = np.concatenate([f["x"][train_m[t]] for t, f in frames.items()])
     ys = np.concatenate([f["y"][train_m[t]] for t, f in frames.items()])
@@ -244,7 +255,8 @@ def train_bc(
         train_frames=int(len(xs)),
         val_frames={t: int(v[0].shape[0]) for t, v in val.items()},
         val_loss=last["val_loss"],
-        val_loss_per_transition={t: last[f"val_loss/{t}"] for t in TRANSITIONS},
+        val_loss_per_transition={t: last[f"val_loss/{t}"] for t in frames},
+        datasets=[str(r) for r in roots],
         val_loss_zero_per_transition=zero,
         train_loss=last["train_loss"],
         teacher_ramp_steps={t: int(v) for t, v in params.corrector.teacher.ramp_steps.items()},
@@ -370,7 +382,12 @@ def train_rl(
     else:
         model = make_corrector_ppo(venv, params, rl.seed)
         bc = PPO.load(bc_dir / "model.zip", device="cpu")
-        model.policy.load_state_dict(bc.policy.state_dict())
+        weights = {k: v for k, v in bc.policy.state_dict().items() if k != "log_std"}
+        missing, unexpected = model.policy.load_state_dict(weights, strict=False)
+        if unexpected or set(missing) - {"log_std"}:
+            raise JumpError(
+                f"{bc_dir}: the BC network does not match corrector.net ({missing or unexpected})"
+            )
         with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
             model.policy.log_std.fill_(params.corrector.net.log_std_init)
     cb = RLCurveLogger(out_dir=out_dir, rows=rows, wall_offset=wall_offset, every=rl.checkpoint_every,

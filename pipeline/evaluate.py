@@ -13,9 +13,10 @@ transition, the largest action jump across the switch, ||a_t - a_t-1|| with a_t 
 after the switch; and ``correction_abs_mean_per_joint`` (the paper's Fig. 10): per transition, the
 mean |a_trans| of each joint over the steps its window was the active one (0 for ``hard``).
 
-Variants: ``hard`` (no corrector), ``teacher`` (the BC label itself as the corrector, an oracle:
-:func:`pipeline.composed.teacher_oracle`), ``bc`` and ``rl`` (the trained corrector networks in
-``<controller>/corrector/<variant>`` or ``corrector_dir``).
+Variants: ``hard`` (no corrector), ``teacher`` (the BC labels themselves as the corrector, an
+oracle: the search label in the start's window, found on copies of these very starts, and the ramp
+after each real switch; :func:`pipeline.search_teacher.teacher_corrector`), ``bc`` and ``rl`` (the
+trained corrector networks in ``<controller>/corrector/<variant>`` or ``corrector_dir``).
 """
 
 from __future__ import annotations
@@ -71,7 +72,14 @@ def evaluate(
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     experts = load_experts(controller_dir)
-    corrector = make_corrector(variant, Path(controller_dir), corrector_dir)
+    if variant == "teacher":
+        from pipeline.search_teacher import teacher_corrector
+
+        corrector = teacher_corrector(
+            experts, params, seed=seed, num_envs=episodes, scale=disturb_scale, disturb=disturb
+        )
+    else:
+        corrector = make_corrector(variant, Path(controller_dir), corrector_dir)
     ctl = ComposedController(
         experts,
         params,
@@ -97,6 +105,7 @@ def evaluate(
         r = ctl.step()
         live = ~done
         first = r.win_open & (r.win_step == 0) & live[:, None]  # first action after each switch
+        first[:, 0] &= ctl.settled  # not the start's t31 window (transitions.start_window): no switch
         if first.any():
             jmp = np.linalg.norm(r.a_final - prev_a, axis=1)
             for t in range(3):
@@ -113,7 +122,7 @@ def evaluate(
         new_land = live & (ctl.phase == 3) & np.isnan(land_xy[:, 0]) & contact
         land_xy[new_land] = r.foot[new_land, :2]
         failed = live & (r.fall | r.blowup)
-        ok = live & r.win_open[:, 0] & (r.win_step[:, 0] + 1 == ctl.window_steps[0]) & ~failed
+        ok = live & ctl.cycle_done(r)
         success |= ok
         done |= failed | ok
         if record:

@@ -68,6 +68,8 @@ def collect_windows(
         step += 1
         ended = r.fall | r.blowup
         for i, t in zip(*np.nonzero(r.win_open), strict=True):
+            if t == 0 and not ctl.settled[i]:  # the start's t31 window (no switch): not a transition
+                continue
             b = buf[i][t]
             k = int(r.win_step[i, t])
             if k == 0 and b is not None:  # the same switch again before its window ended: restart it

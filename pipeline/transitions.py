@@ -13,6 +13,9 @@ current phase and the robot's height) with these guards, thresholds in ``params.
   ``settle_speed`` and the top no higher than ``settle_max_height`` (crouched), so jumps repeat.
 
 Each switch opens a transition window (0.2 s after 3 -> 1, 0.5 s after 1 -> 2, 1.0 s after 2 -> 3).
+With ``start_window`` a cycle's start counts as a 3 -> 1 switch (the robot starts crouched, where a
+landing ends), so the first push-off has its t31 window too; no expert hands over there, so its
+a_diff is 0 (the outgoing action is the incoming one) and the teacher adds nothing.
 """
 
 from __future__ import annotations
@@ -40,6 +43,9 @@ class TransitionConfig:
     settle_min_time: float
     settle_max_height: float
     windows: dict[str, float]
+    #: the cycle starts with a 3 -> 1 switch: the robot starts where a landing ends (crouched on its
+    #: foot), so the first push-off opens the t31 window like every later one (s_switch = the start)
+    start_window: bool = False
 
 
 def next_phase(

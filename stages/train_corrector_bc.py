@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.corrector_train import train_bc
+from pipeline.corrector_train import dataset_roots, train_bc
 from pipeline.harvest import load_experts
 
 
@@ -17,7 +17,7 @@ def main(params_path: str = "params.yaml") -> None:
     bc = params.corrector.bc
     out = Path("models/corrector/bc")
     meta = train_bc(
-        Path("data/transitions"),
+        dataset_roots(Path("data/transitions"), Path("data/search")),
         load_experts(Path("models/experts")),
         params,
         out,

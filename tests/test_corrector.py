@@ -40,9 +40,12 @@ def bc_dir(tmp_path_factory):
     root = tmp_path_factory.mktemp("corr")
     data = root / "transitions"
     jump("harvest", "--controller", str(RELEASE), "--out", str(data), "--windows", "4", "--envs", "20")
+    r = jump("search-teacher", "--controller", str(RELEASE), "--out", str(root / "search"), "--starts", "20",
+             "--envs", "20")  # fmt: skip
+    assert "touchdown CoM-foot median" in r.stdout
     out = root / "bc"
-    r = jump("train-corrector", "bc", "--data", str(data), "--controller", str(RELEASE), "--out", str(out),
-             "--epochs", "3")  # fmt: skip
+    r = jump("train-corrector", "bc", "--data", str(data), "--search", str(root / "search"), "--controller",
+             str(RELEASE), "--out", str(out), "--epochs", "3")  # fmt: skip
     assert "validation loss" in r.stdout
     return out
 
@@ -109,7 +112,7 @@ def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
     from pipeline.corrector import TransitionFeatures
 
     meta = json.loads((bc_dir / "meta.json").read_text())
-    assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23"}
+    assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23", "start"}
     assert all(np.isfinite(v) for v in meta["val_loss_per_transition"].values())
     rows = (bc_dir / "curve.csv").read_text().splitlines()
     assert len(rows) == 1 + 3 and rows[0].startswith("epoch,train_loss,val_loss")
@@ -164,3 +167,48 @@ def test_missing_corrector_is_one_clear_error(tmp_path):
     r = jump("evaluate", "--controller", str(RELEASE), "--variant", "rl", "--corrector", str(tmp_path),
              "--episodes", "2", check=False)  # fmt: skip
     assert r.returncode == 2 and "no corrector" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_the_start_opens_a_t31_window_that_does_not_end_the_cycle(params):
+    """transitions.start_window: the cycle starts as after a 3 -> 1 switch (the corrector may act on
+    the first push-off), with a_diff 0 there (no expert hands over); only the t31 window of the
+    cycle's own 3 -> 1 switch completes it."""
+    assert params.transitions.start_window
+    ctl = ComposedController(load_experts(RELEASE), params, num_envs=4, seed=2)
+    assert (ctl.win_step[:, 0] == 0).all() and (ctl.active_window() == 0).all()
+    np.testing.assert_array_equal(ctl.s_switch[:, 0], ctl.state)
+    obs = ctl.observe()
+    assert np.abs(obs.a_diff).max() == 0 and np.abs(obs.teacher).max() == 0
+    rec = ctl.apply(obs, np.zeros((4, 6)))
+    rec.win_step[:, 0] = ctl.window_steps[0] - 1  # as if at the window's last step
+    ctl.landed[:] = True
+    assert not ctl.cycle_done(rec).any()
+    ctl.settled[:] = True
+    assert ctl.cycle_done(rec).all()
+
+
+def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
+    """Every start's label is one of the candidates, and on a copy of that start it lands the CoM at
+    least as close over the foot as no correction (the search's argmin, re-run: copies are exact)."""
+    import pyarrow.parquet as pq
+
+    from pipeline import keys as K
+    from pipeline.search_teacher import candidates, touchdown_offset
+
+    root = bc_dir.parent / "search" / "start"
+    info = json.loads((root / "search.json").read_text())
+    assert (
+        info["starts"] == 20 and info["touchdown_offset_median_best"] <= info["touchdown_offset_median_zero"]
+    )
+    table = pq.read_table(sorted((root / "data").glob("*/*.parquet"))[0])
+    labels = np.array(table.column(K.TEACHER).to_pylist())
+    cand = candidates(params)
+    assert (np.abs(labels[:, None, :] - cand[None]).max(-1).min(1) < 1e-6).all()
+    ep = np.array(table.column("episode_index").to_pylist()).ravel()
+    first = labels[np.r_[0, np.flatnonzero(np.diff(ep)) + 1]]  # (20, 6) one label per start
+    args = dict(
+        seed=params.corrector.search.seed, num_envs=20, scale=tuple(params.corrector.rl.disturb_scale)
+    )
+    with_label = touchdown_offset(load_experts(RELEASE), params, offsets=first, **args)
+    without = touchdown_offset(load_experts(RELEASE), params, offsets=np.zeros((20, 6)), **args)
+    assert (with_label <= without + 1e-9).all()

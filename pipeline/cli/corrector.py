@@ -39,6 +39,9 @@ def _bar(label: str, total: int, unit: str):
 @user_errors
 def bc_cmd(
     data: Path = typer.Option(Path("data/transitions"), help="Root of the t31, t12, t23 datasets."),
+    search: Path | None = typer.Option(
+        None, help="Root of the search-labelled start dataset (data/search), if any."
+    ),
     controller: Path = CONTROLLER_OPT,
     out: Path = typer.Option(Path("models/corrector/bc"), help="Corrector folder to write."),
     profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
@@ -48,7 +51,7 @@ def bc_cmd(
 ) -> None:
     """Behaviour cloning of the teacher label on the harvested LeRobot datasets."""
     from pipeline.config import load_params
-    from pipeline.corrector_train import train_bc
+    from pipeline.corrector_train import dataset_roots, train_bc
     from pipeline.harvest import load_experts
 
     p = load_params(params)
@@ -59,7 +62,7 @@ def bc_cmd(
     bar, task = _bar("bc", n, "epochs")
     with bar:
         meta = train_bc(
-            data,
+            dataset_roots(data, search),
             load_experts(controller),
             p,
             out,
@@ -124,3 +127,37 @@ def release_corrector_cmd(
 
     release_corrector(src, dst)
     console.print(f"wrote {dst}/MODEL_CARD.md")
+
+
+@app.command("search-teacher")
+@user_errors
+def search_teacher_cmd(
+    controller: Path = CONTROLLER_OPT,
+    out: Path = typer.Option(Path("data/search"), help="Root of the labelled dataset (writes OUT/start)."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    starts: int = typer.Option(0, help="Override the profile's number of searched starts (0: profile)."),
+    envs: int = typer.Option(100, help="Envs per batch of starts."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Label the cycle start's corrections by search on copies of the simulation -> OUT/start (LeRobot)."""
+    from pipeline.config import load_params
+    from pipeline.harvest import load_experts
+    from pipeline.search_teacher import search_labels, write_search_dataset
+
+    p = load_params(params)
+    if starts < 0 or envs <= 0:
+        raise JumpError("--starts must be >= 0 and --envs > 0")
+    sc = p.corrector.search
+    n = starts or p.profile_value(sc.starts_smoke, sc.starts_full, profile)
+    bar, task = _bar("search", -(-n // envs), "batches")
+    with bar:
+        eps, rep = search_labels(
+            load_experts(controller), p, starts=n, seed=sc.seed, num_envs=min(envs, n),
+            progress=lambda b, total: bar.update(task, completed=b),
+        )  # fmt: skip
+    write_search_dataset(out, eps, rep)
+    console.print(
+        f"search: {rep['starts']} starts, touchdown CoM-foot median "
+        f"{rep['touchdown_offset_median_zero']:.3f} m "
+        f"-> {rep['touchdown_offset_median_best']:.3f} m with the labels -> {out / 'start'}"
+    )
