@@ -225,3 +225,23 @@ def evaluate_matrix(
             if progress is not None:
                 progress(v, cond, out[v][cond])
     return out
+
+
+def matrix_table(matrix: dict[str, dict[str, dict[str, Any]]]) -> str:
+    """The evaluation matrix as a markdown table (one row per variant x condition)."""
+    lines = [
+        "| variant | condition | success (per seed) | apex (m) | landing x / y vs takeoff (m) | "
+        "switch jump max t31 / t12 / t23 | mean \\|a_trans\\| t31 / t12 / t23 |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for v, conds in matrix.items():
+        for c, r in conds.items():
+            per = ", ".join(f"{x:.2f}" for x in r["success_rate_per_seed"])
+            jump = " / ".join(f"{r['switch_action_jump_max'][t]:.2f}" for t in TRANSITIONS)
+            corr = " / ".join(f"{np.mean(r['correction_abs_mean_per_joint'][t]):.3f}" for t in TRANSITIONS)
+            lines.append(
+                f"| {v} | {c} | **{r['success_rate']:.3f}** ({per}) | {r['apex_m_mean']:.3f} ± "
+                f"{r['apex_m_std']:.3f} | {r['landing_x_m_mean']:+.3f} ± {r['landing_x_m_std']:.3f} / "
+                f"{r['landing_y_m_mean']:+.3f} ± {r['landing_y_m_std']:.3f} | {jump} | {corr} |"
+            )
+    return "\n".join(lines)

@@ -65,7 +65,7 @@ class PhaseTask:
         self.fall_cfg = params.env.fall
         self.contact_eps = params.env.foot_contact_eps
         if self.phase == "landing" and self.cfg.settle is None:
-            raise ConfigError("params.yaml: missing key 'phases.landing.settle'")
+            raise ConfigError("the params lack the key 'phases.landing.settle'")
         self._lo, self._span = self._init_bounds()
         #: states to start from (n, 22) when ``init.from_expert`` is set; filled by the env
         self.bank: np.ndarray | None = None

@@ -138,8 +138,20 @@ def release_corrector(src: Path, dst: Path) -> None:
         lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
     lines += [
         "",
-        "The RL corrector trained on push-off starts with Table 2 disturbances x U(disturb_scale), from the",
-        "training seed above; every evaluation seed (0, 1, 2, ...) differs from it, so no evaluated start",
-        "was seen in training.",
+        "The RL corrector trained on push-off starts with Table 2 disturbances x U(disturb_scale) from the",
+        "seed above; the search labels of BC came from seeds 50000+, the harvest from seed 0. Evaluation",
+        "seeds (params evaluate.seeds: 1, 2, 3) are none of these: no evaluated start was seen in training.",
     ]
+    if (dst / "eval.json").exists():
+        from pipeline.evaluate import matrix_table
+
+        ev = json.loads((dst / "eval.json").read_text())
+        first = next(iter(next(iter(ev.values())).values()))
+        lines += [
+            "",
+            f"## Evaluation (`eval.json`; {first['episodes']} episodes per cell = seeds {first['seeds']} x "
+            f"{first['episodes'] // len(first['seeds'])}, the same starts for every variant)",
+            "",
+            matrix_table(ev),
+        ]
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")

@@ -86,17 +86,18 @@ def test_teacher_is_a_short_ramp_after_each_switch(params):
     np.testing.assert_allclose(w, [[2 / 3, 0, 0], [0, 0, 0], [0, 0.5, 0]])
 
 
-def test_teacher_with_no_ramp_is_hard_switching(params):
-    """The oracle corrector with every ramp 0 adds nothing: exactly the hard-switching cycle."""
+def test_teacher_with_no_ramp_and_no_search_candidates_is_hard_switching(params):
+    """The oracle corrector with every ramp 0 and only the zero candidate adds nothing: exactly the
+    hard-switching cycle."""
     from pipeline.evaluate import evaluate
 
+    c = params.corrector
     zero = dataclasses.replace(
         params,
         corrector=dataclasses.replace(
-            params.corrector,
-            teacher=dataclasses.replace(
-                params.corrector.teacher, ramp_steps=dict.fromkeys(("t31", "t12", "t23"), 0.0)
-            ),  # noqa: E501
+            c,
+            teacher=dataclasses.replace(c.teacher, ramp_steps=dict.fromkeys(("t31", "t12", "t23"), 0.0)),
+            search=dataclasses.replace(c.search, grid=(0.0,)),
         ),
     )
     a = evaluate(RELEASE, zero, variant="hard", disturb="table2", episodes=8, seed=5)

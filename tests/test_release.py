@@ -85,3 +85,21 @@ def test_landing_settles_from_touchdowns_over_the_foot(results):
     assert 0.5 <= r["near_start_rate"] <= 1.0
     assert r["settled_rate_near_start"] >= 0.95
     assert r["settled_rate_near_start"] >= r["settled_rate_far_start"]
+
+
+@pytest.mark.parametrize("variant", ["bc", "rl"])
+def test_released_corrector_opens_with_ppo_load(variant):
+    from stable_baselines3 import PPO
+
+    from pipeline.corrector import TransitionFeatures, load_corrector, obs_dim
+
+    d = RELEASE / "corrector" / variant
+    meta = json.loads((d / "meta.json").read_text())
+    assert meta["stage"] == variant
+    model = PPO.load(d / "model.zip", device="cpu")
+    assert isinstance(model.policy.features_extractor, TransitionFeatures)
+    assert model.observation_space.shape == (obs_dim(meta["extra_inputs"]),)
+    assert load_corrector(d).max_correction == meta["max_correction"]
+    if variant == "rl":  # trained on seeds no evaluation uses
+        assert meta["seed"] not in (0, 1, 2, 3) and meta["timesteps"] > 0
+    assert "corrector" in (RELEASE / "corrector" / "MODEL_CARD.md").read_text().lower()
