@@ -204,7 +204,7 @@ corrector:
     val_fraction: 0.15
   rl:
     timesteps_smoke: 6400
-    timesteps_full: 5000000
+    timesteps_full: 3000000   # 10.7 min here (4.7k steps/s)
     num_envs: 100
     seed: 7919            # training starts; evaluation seeds are 0, 1, 2, ... (never this)
     disturb_scale: [0.0, 1.5]   # Table 2 x U(0, 1.5) per training start
@@ -219,10 +219,10 @@ corrector:
       n_steps: 64
       batch_size: 800       # 8 minibatches x 10 epochs = 80 gradient steps per 6,400 samples
       n_epochs: 10
-      learning_rate: 0.0003
+      learning_rate: 0.0001  # 3e-4 with clip 0.2 lost the BC start corrections (Table 2 0.465 -> 0.39)
       gamma: 0.99
       gae_lambda: 0.95
-      clip_range: 0.2
+      clip_range: 0.1
       ent_coef: 0.0
       vf_coef: 0.5
       max_grad_norm: 0.5
