@@ -177,8 +177,8 @@ class BenchConfig:
 
 
 @dataclass(frozen=True)
-class PPOConfig:
-    """Hyperparameters passed to ``stable_baselines3.PPO`` (plus the obs/reward normalisation)."""
+class PPOCore:
+    """The hyperparameters passed to ``stable_baselines3.PPO`` as they are (:meth:`sb3_kwargs`)."""
 
     n_steps: int
     batch_size: int
@@ -190,6 +190,15 @@ class PPOConfig:
     ent_coef: float
     vf_coef: float
     max_grad_norm: float
+
+    def sb3_kwargs(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(PPOCore)}
+
+
+@dataclass(frozen=True)
+class PPOConfig(PPOCore):
+    """The experts' PPO: :class:`PPOCore` plus the network and the obs/reward normalisation."""
+
     net_arch: tuple[int, ...]
     log_std_init: float
     norm_obs: bool
@@ -258,17 +267,9 @@ class BCConfig:
 
 
 @dataclass(frozen=True)
-class CorrectorPPOConfig:
-    n_steps: int
-    batch_size: int
-    n_epochs: int
-    learning_rate: float
-    gamma: float
-    gae_lambda: float
-    clip_range: float
-    ent_coef: float
-    vf_coef: float
-    max_grad_norm: float
+class CorrectorPPOConfig(PPOCore):
+    """The corrector's PPO (its network is ``corrector.net``; inputs normalised inside it)."""
+
     norm_reward: bool
     #: generalised state-dependent exploration (SB3 gSDE): noise smooth in time, not white per step
     use_sde: bool = False

@@ -24,21 +24,21 @@ window; their share of the samples is logged (``in_window_share``, ~0.8 measured
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 from pipeline.composed import ComposedController, Observation
 from pipeline.config import Params
 from pipeline.corrector import corrector_obs, obs_dim
+from pipeline.env import SingleObjectVecEnv
 
 ACT_SPACE = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
 
 
-class CorrectorEnv(VecEnv):
+class CorrectorEnv(SingleObjectVecEnv):
     """SB3 ``VecEnv`` of N jump cycles with the corrector's action in the windows (auto-reset).
 
     Args:
@@ -148,28 +148,6 @@ class CorrectorEnv(VecEnv):
         self.steps[ids] = 0
         self.touched[ids] = False
         return self._observe(), reward.astype(np.float32), done, infos
-
-    # ------------------------------------------------------------------ VecEnv plumbing
-    def close(self) -> None:
-        pass
-
-    def _n(self, indices: VecEnvIndices) -> int:
-        return len(list(self._get_indices(indices)))
-
-    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        return [getattr(self, attr_name)] * self._n(indices)
-
-    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        setattr(self, attr_name, value)
-
-    def env_method(self, method_name: str, *args, indices: VecEnvIndices = None, **kwargs) -> list:
-        return [getattr(self, method_name)(*args, **kwargs)] * self._n(indices)
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        return [False] * self._n(indices)
-
-    def get_images(self) -> Sequence[np.ndarray | None]:
-        return [None] * self.num_envs
 
     def seed(self, seed: int | None = None) -> list[int | None]:
         return [None] * self.num_envs

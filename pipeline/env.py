@@ -213,7 +213,33 @@ class RolloutStats:
         return out
 
 
-class BatchedJumpEnv(VecEnv):
+class SingleObjectVecEnv(VecEnv):
+    """SB3 ``VecEnv`` plumbing for a batched env that is one object for all its indices (attributes
+    and methods are that object's), with nothing to close or render."""
+
+    def close(self) -> None:
+        pass
+
+    def _n(self, indices: VecEnvIndices) -> int:
+        return len(list(self._get_indices(indices)))
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        return [getattr(self, attr_name)] * self._n(indices)
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        setattr(self, attr_name, value)
+
+    def env_method(self, method_name: str, *args, indices: VecEnvIndices = None, **kwargs) -> list:
+        return [getattr(self, method_name)(*args, **kwargs) for _ in range(self._n(indices))]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False] * self._n(indices)
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs
+
+
+class BatchedJumpEnv(SingleObjectVecEnv):
     """SB3 ``VecEnv`` of N phase episodes on one MjModel / N MjData, with auto-reset.
 
     Args:
@@ -305,28 +331,6 @@ class BatchedJumpEnv(VecEnv):
             self.episodes_done += idx.size
             self.blowups += int(r["blowup"].sum())
         return obs.astype(np.float32), r["reward"].astype(np.float32), done, infos
-
-    def close(self) -> None:
-        pass
-
-    # ---- the VecEnv attribute plumbing: one object serves every index
-    def _n(self, indices: VecEnvIndices) -> int:
-        return len(list(self._get_indices(indices)))
-
-    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
-        return [getattr(self, attr_name)] * self._n(indices)
-
-    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        setattr(self, attr_name, value)
-
-    def env_method(self, method_name: str, *args, indices: VecEnvIndices = None, **kwargs) -> list:
-        return [getattr(self, method_name)(*args, **kwargs) for _ in range(self._n(indices))]
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        return [False] * self._n(indices)
-
-    def get_images(self) -> Sequence[np.ndarray | None]:
-        return [None] * self.num_envs
 
 
 class OneLegJumpEnv(gym.Env):
