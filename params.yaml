@@ -204,7 +204,7 @@ corrector:
     val_fraction: 0.15
   rl:
     timesteps_smoke: 6400
-    timesteps_full: 3000000   # 10.7 min here (4.7k steps/s)
+    timesteps_full: 6000000   # ~18 min here at 5.7k steps/s (3M: Table 2 0.563; 6M: 0.650)
     num_envs: 100
     seed: 7919            # training starts; evaluation seeds are 0, 1, 2, ... (never this)
     disturb_scale: [0.0, 1.5]   # Table 2 x U(0, 1.5) per training start
