@@ -45,7 +45,7 @@ def bc_dir(tmp_path_factory):
     assert "touchdown CoM-foot median" in r.stdout
     out = root / "bc"
     r = jump("train-corrector", "bc", "--data", str(data), "--search", str(root / "search"), "--controller",
-             str(RELEASE), "--out", str(out), "--epochs", "3")  # fmt: skip
+             str(RELEASE), "--out", str(out), "--profile", "smoke")  # fmt: skip
     assert "validation loss" in r.stdout
     return out
 
@@ -116,11 +116,19 @@ def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
     assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23", "start"}
     assert all(np.isfinite(v) for v in meta["val_loss_per_transition"].values())
     rows = (bc_dir / "curve.csv").read_text().splitlines()
-    assert len(rows) == 1 + 3 and rows[0].startswith("epoch,train_loss,val_loss")
+    assert len(rows) == 1 + 2 and rows[0].startswith("epoch,train_loss,val_loss")  # smoke: 2 epochs
     model = PPO.load(bc_dir / "model.zip", device="cpu")
     fe = model.policy.features_extractor
     assert isinstance(fe, TransitionFeatures) and model.observation_space.shape == (61,)
     assert not np.allclose(fe.obs_std.numpy(), 1.0)  # the input normalisation travels with the weights
+
+
+def test_rl_smoke_profile_runs_end_to_end(bc_dir, tmp_path):
+    out = tmp_path / "rl_smoke"
+    r = jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+             "--profile", "smoke")  # fmt: skip
+    assert "steps/s" in r.stdout
+    assert json.loads((out / "meta.json").read_text())["timesteps"] == 6400  # corrector.rl.timesteps_smoke
 
 
 def test_rl_resumes_after_a_kill_and_moves_the_weights(bc_dir, tmp_path, fast_params):
