@@ -36,7 +36,7 @@ from pipeline.config import Params
 from pipeline.corrector import action_mean, corrector_obs, policy_kwargs
 from pipeline.corrector_env import CorrectorEnv
 from pipeline.errors import JumpError
-from pipeline.experts import TIMING_FILE, save_model
+from pipeline.experts import TIMING_FILE, atomic_dir_write, save_model, write_into
 from pipeline.transitions import TRANSITIONS
 
 BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
@@ -91,18 +91,6 @@ def _meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]
         "action_model": list(net.action_model),
         **extra,
     }
-
-
-def _finish(out_dir: Path, write: Any) -> None:
-    """Write the corrector folder's files via ``write(tmp)`` and move them into place."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    tmp = out_dir / "final.tmp"
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir()
-    write(tmp)
-    for f in tmp.iterdir():
-        f.replace(out_dir / f.name)
-    tmp.rmdir()
 
 
 # --------------------------------------------------------------------------- behaviour cloning
@@ -260,7 +248,7 @@ def train_bc(
         _write_csv(d / "curve.csv", BC_FIELDS, rows)
         (d / TIMING_FILE).write_text(json.dumps({"wall_s": round(wall, 2)}) + "\n")
 
-    _finish(Path(out_dir), write)
+    write_into(Path(out_dir), write)
     return {**meta, "wall_s": round(wall, 2)}
 
 
@@ -296,26 +284,24 @@ class RLCurveLogger(BaseCallback):
         if self.progress is not None:
             self.progress(self.num_timesteps, row)
         if row["update"] % self.every == 0:
-            _save_rl(self.out_dir / "checkpoint", self.model, {**self.meta, "timesteps": self.num_timesteps},
-                     self.rows, self.wall())  # fmt: skip
+            meta, wall = {**self.meta, "timesteps": self.num_timesteps}, self.wall()
+            atomic_dir_write(
+                self.out_dir / "checkpoint", lambda d: _write_rl(d, self.model, meta, self.rows, wall)
+            )
 
 
-def _save_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
-    tmp = d.with_name(d.name + ".tmp")
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir(parents=True)
-    save_model(model, tmp / "model.zip")
+def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
+    """The RL corrector's files into the existing folder ``d``."""
+    save_model(model, d / "model.zip")
     venv = model.get_env()
     if isinstance(venv, VecNormalize):
-        venv.save(str(tmp / "vecnormalize.pkl"))
-    (tmp / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
-    _write_csv(tmp / "curve.csv", RL_FIELDS, rows)
+        venv.save(str(d / "vecnormalize.pkl"))
+    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    _write_csv(d / "curve.csv", RL_FIELDS, rows)
     steps = int(meta["timesteps"])
-    (tmp / TIMING_FILE).write_text(
+    (d / TIMING_FILE).write_text(
         json.dumps({"wall_s": round(wall, 2), "steps_per_s": round(steps / max(wall, 1e-9), 1)}) + "\n"
     )
-    shutil.rmtree(d, ignore_errors=True)
-    tmp.rename(d)
 
 
 def _read_rows(path: Path) -> list[dict[str, Any]]:
@@ -387,10 +373,6 @@ def train_rl(
         model.learn(total_timesteps - done, callback=cb, reset_num_timesteps=done == 0)
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
-    final = out_dir / "final"
-    _save_rl(final, model, meta, rows, wall)
-    for f in final.iterdir():
-        f.replace(out_dir / f.name)
-    final.rmdir()
+    write_into(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))
     shutil.rmtree(ckpt, ignore_errors=True)
     return {**meta, "wall_s": round(wall, 2), "steps_per_s": round(meta["timesteps"] / max(wall, 1e-9), 1)}

@@ -86,7 +86,7 @@ def params_hash(params: Params, phase: str) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
 
-def _atomic_dir_write(dst: Path, write: Any) -> None:
+def atomic_dir_write(dst: Path, write: Any) -> None:
     """Write a folder via ``write(tmp_dir)`` and move it into place only when complete."""
     tmp = dst.with_name(dst.name + ".tmp")
     shutil.rmtree(tmp, ignore_errors=True)
@@ -98,6 +98,19 @@ def _atomic_dir_write(dst: Path, write: Any) -> None:
         dst.rename(old)
     tmp.rename(dst)
     shutil.rmtree(old, ignore_errors=True)
+
+
+def write_into(out_dir: Path, write: Any) -> None:
+    """Write files via ``write(tmp)`` into a temporary folder inside ``out_dir``, then move each into
+    ``out_dir`` (a crash leaves the previous files or none, never half of one)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / "final.tmp"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    write(tmp)
+    for f in tmp.iterdir():
+        f.replace(out_dir / f.name)
+    tmp.rmdir()
 
 
 class CurveLogger(BaseCallback):
@@ -170,7 +183,7 @@ class CurveLogger(BaseCallback):
 
     def save_checkpoint(self) -> None:
         meta = {**self.meta, "timesteps": self.num_timesteps}
-        _atomic_dir_write(
+        atomic_dir_write(
             self.out_dir / "checkpoint",
             lambda d: save_expert_files(d, self.model, meta, self.rows, self.wall()),
         )
@@ -447,13 +460,7 @@ def _train_leg(
     # the finished expert: files replaced atomically, the checkpoint dropped
     for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", TIMING_FILE):
         (out_dir / name).unlink(missing_ok=True)
-    tmp = out_dir / "final.tmp"
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir()
-    write(tmp)
-    for f in tmp.iterdir():
-        f.replace(out_dir / f.name)
-    tmp.rmdir()
+    write_into(out_dir, write)
     shutil.rmtree(ckpt, ignore_errors=True)
     return {**meta, "wall_s": round(wall, 2)}
 
