@@ -54,3 +54,22 @@ def turned(states: np.ndarray, angle: float) -> np.ndarray:
     t[:, 1], t[:, 2] = c * states[:, 1] - s * states[:, 2], s * states[:, 1] + c * states[:, 2]
     t[:, S.YAW] = np.angle(np.exp(1j * (states[:, S.YAW] + angle)))
     return t
+
+
+def kill_after_checkpoint(argv, meta, min_timesteps, timeout=120.0):
+    """Start ``argv`` (a training command), SIGKILL it once its checkpoint ``meta`` (meta.json) records
+    at least ``min_timesteps``; return the timesteps the checkpoint holds."""
+    import json
+    import signal
+    import subprocess
+    import time
+
+    proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if meta.exists() and json.loads(meta.read_text())["timesteps"] >= min_timesteps:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return json.loads(meta.read_text())["timesteps"]

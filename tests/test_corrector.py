@@ -3,10 +3,8 @@ budget (CleanRL style), resume after a kill, PPO.load, and `jump evaluate --vari
 
 import dataclasses
 import json
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +14,7 @@ import yaml
 from pipeline.composed import ComposedController
 from pipeline.corrector import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
 from pipeline.harvest import load_experts
-from tests.conftest import RELEASE, ROOT
+from tests.conftest import RELEASE, ROOT, kill_after_checkpoint
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -137,16 +135,8 @@ def test_rl_resumes_after_a_kill_and_moves_the_weights(bc_dir, tmp_path, fast_pa
     out = tmp_path / "rl"
     cmd = ["train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
            "--timesteps", "32000", "--params", str(fast_params)]  # fmt: skip
-    proc = subprocess.Popen([JUMP, *cmd], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     meta = out / "checkpoint" / "meta.json"
-    t0 = time.time()
-    while time.time() - t0 < 120:
-        if meta.exists() and json.loads(meta.read_text())["timesteps"] >= 12800:
-            break
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    killed_at = json.loads(meta.read_text())["timesteps"]
+    killed_at = kill_after_checkpoint([JUMP, *cmd], meta, 12800)
     assert 0 < killed_at < 32000
     jump(*cmd, "--resume")
     final = json.loads((out / "meta.json").read_text())

@@ -3,17 +3,15 @@ after a kill, the loader, determinism."""
 
 import csv
 import json
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pipeline.experts import load_expert
-from tests.conftest import ROOT
+from tests.conftest import ROOT, kill_after_checkpoint
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -141,16 +139,8 @@ def test_resume_after_kill_continues_the_step_counter(tmp_path, params_file):
     out = tmp_path / "landing"
     cmd = ["train-expert", "landing", "--timesteps", "96000", "--checkpoint-every", "1"]
     cmd += ["--out", str(out), "--params", str(params_file)]
-    proc = subprocess.Popen([JUMP, *cmd], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     meta = out / "checkpoint" / "meta.json"
-    t0 = time.time()
-    while time.time() - t0 < 120:
-        if meta.exists() and json.loads(meta.read_text())["timesteps"] >= 12800:
-            break
-        time.sleep(0.2)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    killed_at = json.loads(meta.read_text())["timesteps"]
+    killed_at = kill_after_checkpoint([JUMP, *cmd], meta, 12800)
     assert 0 < killed_at < 96000
     before = curve(out / "checkpoint" / "curve.csv")
     jump(*cmd, "--resume")
