@@ -237,6 +237,7 @@ stages:
     deps:
       - stages/evaluate.py
       - pipeline/evaluate.py
+      - pipeline/search_teacher.py
       - pipeline/composed.py
       - pipeline/corrector.py
       - pipeline/transitions.py
@@ -251,7 +252,69 @@ stages:
       - transitions
       - disturbance
       - corrector.teacher
+      - corrector.search
+      - corrector.net.max_correction
       - evaluate
     metrics:
       - reports/metrics.json:
+          cache: false
+
+  sweep:
+    cmd: python -m stages.sweep
+    deps:
+      - stages/sweep.py
+      - pipeline/evaluate.py
+      - pipeline/search_teacher.py
+      - pipeline/composed.py
+      - pipeline/corrector.py
+      - pipeline/transitions.py
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+      - models/corrector/bc
+      - models/corrector/rl
+    params:
+      - env
+      - phases
+      - transitions
+      - disturbance
+      - corrector.teacher
+      - corrector.search
+      - corrector.net.max_correction
+      - evaluate.max_time
+      - sweep
+    outs:
+      - reports/sweep.json:
+          cache: false
+
+  report:
+    cmd: python -m stages.report
+    deps:
+      - stages/report.py
+      - pipeline/report.py
+      - pipeline/render.py
+      - pipeline/evaluate.py
+      - reports/metrics.json
+      - reports/sweep.json
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+      - models/corrector/bc
+      - models/corrector/rl
+    params:
+      - env
+      - phases
+      - transitions
+      - disturbance
+      - corrector.teacher
+      - corrector.search
+      - corrector.net.max_correction
+      - sweep
+      - report
+    outs:
+      - reports/report.md:
+          cache: false
+      - reports/results.md:
+          cache: false
+      - reports/figures:
           cache: false

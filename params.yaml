@@ -155,6 +155,7 @@ train:
     norm_obs: true
     norm_reward: true
   checkpoint_every: 10      # updates between checkpoints (resume point)
+  warm_start: null          # or a folder with pushoff/ flight/ landing/ (models/release): go on from those
   timesteps:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}
     full: {pushoff: 3000000, flight: 4000000, landing: 12000000}
@@ -234,3 +235,23 @@ evaluate:
   episodes: 100
   seeds: [1, 2, 3]
   max_time: 6.0
+
+# The disturbance sweep beyond the paper (DVC stage sweep -> reports/sweep.json): each variant at
+# Table 2 x each scale, on seed sets disjoint from the matrix's (200 episodes per point).
+sweep:
+  scales: [0.0, 0.5, 1.0, 2.0, 3.0]
+  seeds: [4, 5]
+  episodes: 100
+  variants: [hard, teacher, bc, rl]
+
+# The report (jump report, DVC stage report -> reports/report.md, reports/figures/): trajectories
+# for the plots from `envs` envs per variant x condition on seed `seed`; env 0 is rendered.
+report:
+  seed: 9
+  envs: 20
+  seconds: 4.0            # two jump cycles take ~3 s
+  render:
+    width: 320
+    height: 240
+    fps: 50               # every 2nd control step (100 Hz)
+    filmstrip_times: [0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8]

@@ -7,6 +7,7 @@ import os
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("HF_DATASETS_OFFLINE", "1")
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering (jump report); read at import of mujoco
 
 import gymnasium as _gym  # noqa: E402
 

@@ -223,6 +223,9 @@ class TrainConfig:
     ppo: PPOConfig
     checkpoint_every: int
     timesteps: TimestepsConfig
+    # a folder with pushoff/, flight/, landing/ experts (e.g. models/release): each expert goes on
+    # from that one's weights for its budget (+ fine-tune) instead of starting from scratch
+    warm_start: str | None = None
 
 
 @dataclass(frozen=True)
@@ -328,6 +331,38 @@ class EvaluateConfig:
 
 
 @dataclass(frozen=True)
+class SweepConfig:
+    """The disturbance sweep (``reports/sweep.json``): every variant at each Table 2 factor of
+    ``scales``, ``episodes`` envs on each seed of ``seeds`` (disjoint from the matrix's)."""
+
+    scales: tuple[float, ...]
+    seeds: tuple[int, ...]
+    episodes: int
+    variants: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class RenderConfig:
+    """Offscreen MuJoCo rendering of the report's filmstrip and video."""
+
+    width: int
+    height: int
+    fps: int  # video frames per second (the control rate is 100 Hz: every 2nd step at 50)
+    filmstrip_times: tuple[float, ...]  # s, one filmstrip column each
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """``jump report``: trajectories of ``envs`` envs per variant x condition (seed ``seed``, not a
+    training or matrix seed) for the height, 3-D and correction plots; env 0 is rendered."""
+
+    seed: int
+    envs: int
+    seconds: float
+    render: RenderConfig
+
+
+@dataclass(frozen=True)
 class Params:
     seed: int
     profile: str
@@ -339,6 +374,8 @@ class Params:
     disturbance: DisturbanceConfig
     corrector: CorrectorConfig
     evaluate: EvaluateConfig
+    sweep: SweepConfig
+    report: ReportConfig
     extra: dict[str, Any] = field(default_factory=dict)
 
     def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:

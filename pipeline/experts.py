@@ -78,11 +78,10 @@ def params_hash(params: Params, phase: str) -> str:
     for k, neutral in _HASH_OPTIONAL_PHASE.items():
         if ph.get(k) == neutral:
             del ph[k]
-    blob = json.dumps(
-        {"env": asdict(params.env), "phase": ph, "ppo": asdict(params.train.ppo)},
-        sort_keys=True,
-        default=str,
-    )
+    spec = {"env": asdict(params.env), "phase": ph, "ppo": asdict(params.train.ppo)}
+    if params.train.warm_start:  # only when set: the hashes of experts trained from scratch stay
+        spec["warm_start"] = params.train.warm_start
+    blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
 
@@ -359,7 +358,9 @@ def train_expert(
     counter, curve and normalisation statistics carry on. With ``finetune_timesteps`` > 0 and a
     ``phases.<phase>.finetune`` block, the first ``total_timesteps`` train the base expert into
     ``out_dir/base`` (kept; skipped on resume once complete) and PPO then continues from it for
-    ``finetune_timesteps`` with the fine-tune settings (env seed ``seed + 1``). Returns the meta dict.
+    ``finetune_timesteps`` with the fine-tune settings (env seed ``seed + 1``). With
+    ``train.warm_start``, PPO instead goes on from that folder's expert of ``phase`` for
+    ``total_timesteps + finetune_timesteps`` more steps (one leg). Returns the meta dict.
     """
     check_phase(phase)
     if total_timesteps <= 0:
@@ -372,6 +373,13 @@ def train_expert(
         made.save(Path(out_dir))
         bank = made.states
     args = (resume, num_envs, progress, bank)
+    if params.train.warm_start:  # one leg from the given expert, with the fine-tune settings if any
+        src = Path(params.train.warm_start) / phase
+        if not (src / "model.zip").is_file():
+            raise JumpError(f"train.warm_start: no {phase} expert in {params.train.warm_start}")
+        done = int(json.loads((src / "meta.json").read_text())["timesteps"])
+        total = done + total_timesteps + finetune_timesteps
+        return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src)
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
         return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None)
     base, base_dir = params.base_leg(phase), out_dir / "base"

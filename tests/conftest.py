@@ -26,6 +26,28 @@ def release_chained(params):
     return dataclasses.replace(params, phases=phases)
 
 
+def copy_as_clone(dst: Path) -> Path:
+    """Copy the tree into ``dst`` as a fresh clone has it: tracked files plus untracked ones git
+    does not ignore (``git ls-files --cached --others --exclude-standard``); no DVC outputs."""
+    import shutil
+    import subprocess
+
+    files = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split("\0")
+    for rel in filter(None, files):
+        src = ROOT / rel
+        if not src.exists() and not src.is_symlink():
+            continue  # tracked but deleted in the working tree
+        (dst / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src, dst / rel, follow_symlinks=False)
+    return dst
+
+
 @pytest.fixture(scope="session")
 def params():
     from pipeline.config import load_params

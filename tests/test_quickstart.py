@@ -13,7 +13,6 @@ import json
 import os
 import re
 import shlex
-import shutil
 import subprocess
 import sys
 import time
@@ -21,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import ROOT
+from tests.conftest import ROOT, copy_as_clone
 
 ENV = {"HF_HUB_OFFLINE": "1", "HF_DATASETS_OFFLINE": "1", "MUJOCO_GL": "egl"}
 JUMP = [sys.executable, "-c", "from pipeline.cli import app; app()"]
@@ -127,20 +126,7 @@ def must_pass(name: str, argv: list[str], r: subprocess.CompletedProcess) -> Non
 def clone(tmp_path_factory):
     """The tree as a fresh clone has it (tracked + untracked-not-ignored files), in tmp; and the
     CLI's shape there (commands, sub-commands, options)."""
-    files = subprocess.run(
-        ["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.split("\0")
-    copy = tmp_path_factory.mktemp("fresh_clone")
-    for rel in filter(None, files):
-        src = ROOT / rel
-        if not src.exists() and not src.is_symlink():
-            continue  # tracked but deleted in the working tree
-        (copy / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(src, copy / rel, follow_symlinks=False)
+    copy = copy_as_clone(tmp_path_factory.mktemp("fresh_clone"))
     assert not list(copy.glob("models/experts/*/model.zip")), "the copy has trained experts"
     assert (copy / "models/release/flight/start_bank.npz").is_file()
     probe = (

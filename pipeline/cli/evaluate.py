@@ -1,4 +1,4 @@
-"""``jump rollout|evaluate``: the composed controller."""
+"""``jump rollout|evaluate|report``: the composed controller and the report."""
 
 from __future__ import annotations
 
@@ -79,10 +79,11 @@ def evaluate_cmd(
     scale: float = typer.Option(1.0, help="Disturbance = Table 2 x this (with --disturb table2)."),
     episodes: int = typer.Option(100, help="Envs, one jump cycle each."),
     seed: int = typer.Option(0, help="Seed of the start states (same for every variant)."),
+    cycles: int = typer.Option(1, help="Consecutive jump cycles K; success = K cycles without a fall."),
     out: Path | None = typer.Option(None, help="Write the JSON cell here."),
     params: Path = PARAMS_OPT,
 ) -> None:
-    """Run the composed controller through a full jump cycle 1 -> 2 -> 3 -> 1 and report."""
+    """Run the composed controller through K jump cycles 1 -> 2 -> 3 -> 1 and report."""
     from pipeline.config import load_params
     from pipeline.evaluate import evaluate
 
@@ -99,7 +100,52 @@ def evaluate_cmd(
         seed=seed,
         corrector_dir=corrector,
         disturb_scale=scale,
+        cycles=cycles,
     )
     console.print_json(json.dumps(res))
     if out:
         write_json(out, res)
+
+
+@app.command("report")
+@user_errors
+def report_cmd(
+    controller: Path = typer.Option(
+        Path("models/release"),
+        help="Experts folder (pushoff/, flight/, landing/); models/release: no training.",
+    ),
+    correctors: Path | None = typer.Option(
+        None, help="Folder with the bc/ and rl/ correctors (default: <controller>/corrector)."
+    ),
+    metrics: Path | None = typer.Option(
+        None, help="Evaluation matrix JSON (default: <controller>/corrector/eval.json; the stage: reports/)."
+    ),
+    sweep: Path | None = typer.Option(None, help="Sweep JSON (default: <controller>/corrector/sweep.json)."),
+    out: Path = typer.Option(Path("reports/quick"), help="Folder for report.md, results.md and figures/."),
+    render: bool = typer.Option(True, help="Render the filmstrip and the video (MuJoCo offscreen, EGL)."),
+    readme: Path | None = typer.Option(None, help="Also copy the results table into this README's block."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Build the report: the matrix beside the paper, plots, filmstrip and video (a few minutes).
+
+    With the defaults it runs on the released models and their stored matrix and sweep: a quick look
+    at the method without training. `dvc repro` runs it on the pipeline's own models (stage report).
+    """
+    from pipeline.config import load_params
+    from pipeline.report import build_report, update_readme
+
+    cdir = correctors or controller / "corrector"
+    path = build_report(
+        controller=controller,
+        correctors={v: cdir / v for v in ("bc", "rl") if (cdir / v).exists()},
+        metrics_path=metrics or controller / "corrector" / "eval.json",
+        sweep_path=sweep or controller / "corrector" / "sweep.json",
+        out=out,
+        params=load_params(params),
+        render=render,
+        progress=lambda s: console.print(f"[dim]{s}[/]"),
+    )
+    console.print(f"report -> {path}")
+    if readme is not None:
+        changed = update_readme(readme, (out / "results.md").read_text())
+        console.print(f"{readme}: results block {'updated' if changed else 'unchanged'}")
