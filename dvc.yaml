@@ -143,9 +143,11 @@ stages:
       - models/experts/landing
     params:
       - seed
+      - profile
       - env
       - phases
       - transitions
+      - harvest
       - corrector.teacher
     outs:
       - data/transitions

@@ -180,6 +180,11 @@ disturbance:
   base_angle_deg: [1.37, 2.291]
   velocity_mps: [0.46, 0.407]
 
+# The harvest stage: hard-switching windows of the experts -> data/transitions/{t31,t12,t23}.
+harvest:
+  windows_smoke: 10
+  windows_full: 100       # paper: 100 windows -> 2,000 / 5,000 / 10,000 frames
+
 # The skill-transition corrector (paper Fig. 4, Eq. 4-5, 8-9; pipeline/corrector.py).
 corrector:
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch

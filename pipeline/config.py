@@ -302,6 +302,14 @@ class RLConfig:
 
 
 @dataclass(frozen=True)
+class HarvestConfig:
+    """The DVC stage ``harvest``: windows (episodes) per transition dataset, by profile."""
+
+    windows_smoke: int
+    windows_full: int  # the paper's 100 windows -> 2,000 / 5,000 / 10,000 frames
+
+
+@dataclass(frozen=True)
 class SearchConfig:
     """The search-based teacher of the start's window (pipeline/search_teacher.py)."""
 
@@ -372,6 +380,7 @@ class Params:
     train: TrainConfig
     transitions: TransitionConfig
     disturbance: DisturbanceConfig
+    harvest: HarvestConfig
     corrector: CorrectorConfig
     evaluate: EvaluateConfig
     sweep: SweepConfig

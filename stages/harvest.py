@@ -13,7 +13,8 @@ def main(
     controller: str = "models/experts", out: str = "data/transitions", params_path: str = "params.yaml"
 ) -> None:
     params = load_params(params_path)
-    rep = harvest(Path(controller), Path(out), params, seed=params.seed, replace=True)
+    windows = params.profile_value(params.harvest.windows_smoke, params.harvest.windows_full)
+    rep = harvest(Path(controller), Path(out), params, seed=params.seed, windows=windows, replace=True)
     for t in rep["windows"]:
         w, f, r = rep["windows"][t], rep["frames"][t], rep["replaced_windows"][t]
         print(f"{t}: {w} windows, {f} frames, {r} replaced")
