@@ -46,6 +46,8 @@ COLORS = {"hard": "tab:red", "teacher": "tab:gray", "bc": "tab:orange", "rl": "t
 README_BEGIN = "<!-- results:begin (written by jump report; edit pipeline/report.py, not here) -->"
 README_END = "<!-- results:end -->"
 FIGURES = "figures"
+#: the PNG plots under ``figures/`` (plus ``jump.mp4``)
+FIGURE_NAMES = ("training_curves", "height", "trajectories_3d", "corrections", "cycles", "sweep", "filmstrip")
 
 
 def _read_json(path: Path, what: str) -> dict[str, Any]:

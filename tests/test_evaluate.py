@@ -32,6 +32,26 @@ def test_evaluate_cell(tmp_path, disturb):
     assert res["disturb"] == disturb and res["episodes"] == 10 and 0 <= res["success_rate"] <= 1
 
 
+def test_cycles_survival_apex_and_switch_figures(params):
+    """K cycles: survival falls cycle by cycle and ends at the success rate; the first cycle's
+    figures are K = 1's; every switch has a posture-rate jump; landing is also against the start."""
+    from pipeline.evaluate import evaluate
+
+    one = evaluate(RELEASE, params, episodes=12, seed=11)
+    three = evaluate(RELEASE, params, episodes=12, seed=11, cycles=3)
+    surv = three["survival_per_cycle"]
+    assert len(surv) == 3 and surv[0] == one["success_rate"] and np.all(np.diff(surv) <= 0)
+    assert three["success_rate"] == surv[-1]
+    assert three["apex_m_mean_per_cycle"][0] == pytest.approx(one["apex_m_mean"], abs=0.02)
+    assert three["apex_m_mean_per_cycle"][1] > 1.8  # the second jump leaves the floor (~1.98 m today)
+    for k in ("landing_x_m_mean", "landing_y_m_std", "switch_action_jump_max"):
+        assert three[k] == one[k]
+    for k in ("switch_roll_rate_jump_max", "switch_pitch_rate_jump_max"):
+        assert all(v > 0 for v in one[k].values()), k  # every switch happened and moved the base
+    # the robot starts on the spot it takes off from (within a few cm): both landing figures agree
+    assert abs(one["landing_vs_start_x_m_mean"] - one["landing_x_m_mean"]) < 0.05
+
+
 def test_same_seed_same_starts_for_every_variant(params):
     experts = load_experts(RELEASE)
     a = ComposedController(experts, params, num_envs=6, seed=4)
@@ -64,6 +84,7 @@ def test_table2_disturbance_statistics(params):
         (["--controller", "/nonexistent/dir"], "not found"),
         (["--episodes", "-3"], "episodes"),
         (["--disturb", "wind"], "unknown disturbance"),
+        (["--cycles", "0"], "--cycles must be >= 1"),
     ],
 )
 def test_bad_arguments(args, msg):

@@ -93,6 +93,8 @@ def readme_commands() -> list[tuple[str, list[str]]]:
             args = cmd[1:]
             if args[:1] == ["bench"]:
                 continue  # throughput benchmarks: minutes
+            if args[:1] == ["report"]:
+                continue  # minutes at full size; tests/test_report.py runs it on tiny budgets
             if args[:1] == ["train-expert"] and args[args.index("--profile") + 1 :][:1] == ["full"]:
                 continue
             if "--episodes" in args:

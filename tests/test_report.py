@@ -1,0 +1,78 @@
+"""`jump report`: the quick look from the released models, and the README's generated results."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pipeline.report import (
+    FIGURE_NAMES,
+    README_BEGIN,
+    README_END,
+    readme_results,
+    results_table,
+    update_readme,
+)
+from tests.conftest import RELEASE, ROOT
+
+JUMP = str(Path(sys.executable).with_name("jump"))
+
+
+def jump(*args, check=True):
+    return subprocess.run([JUMP, *args], cwd=ROOT, capture_output=True, text=True, check=check)
+
+
+def test_readme_results_are_the_pipelines_own():
+    """The README's results block is what the report stage wrote (reports/results.md), and that is
+    the table of the committed matrix (reports/metrics.json)."""
+    written = (ROOT / "reports/results.md").read_text()
+    assert readme_results(ROOT / "README.md") == written
+    assert results_table(json.loads((ROOT / "reports/metrics.json").read_text())) == written
+
+
+def test_update_readme_replaces_only_the_block(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# t\n\nbefore\n{README_BEGIN}\nold\n{README_END}\nafter\n")
+    assert update_readme(readme, "| new |\n")
+    assert readme.read_text() == f"# t\n\nbefore\n{README_BEGIN}\n| new |\n{README_END}\nafter\n"
+    assert not update_readme(readme, "| new |\n")  # idempotent
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    """`jump report` on the released models with tiny trajectory and render budgets."""
+    tmp = tmp_path_factory.mktemp("report")
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["report"].update(envs=3, seconds=1.5)
+    raw["report"]["render"].update(width=96, height=72, filmstrip_times=[0.0, 0.4, 0.8])
+    params = tmp / "params.yaml"
+    params.write_text(yaml.safe_dump(raw, sort_keys=False))
+    out = tmp / "out"
+    jump("report", "--controller", str(RELEASE), "--out", str(out), "--params", str(params))
+    return out
+
+
+def test_quick_report_from_the_release(quick):
+    import imageio.v3 as iio
+    import matplotlib.image as mpimg
+
+    from pipeline.render import is_blank
+
+    md = (quick / "report.md").read_text()
+    release = json.loads((RELEASE / "corrector/eval.json").read_text())
+    assert results_table(release) in md  # the stored matrix of the released models
+    for name in FIGURE_NAMES:
+        img = mpimg.imread(quick / "figures" / f"{name}.png")
+        assert not is_blank((img[..., :3] * 255).astype(np.uint8)), name
+    frames = iio.imread(quick / "figures/jump.mp4", index=None)
+    assert frames.shape[0] >= 20 and frames.shape[2] >= 2 * 96  # >= 0.4 s at 50 fps, two tiles
+    assert not is_blank(frames[0])
+
+
+def test_report_refuses_a_missing_matrix(tmp_path):
+    r = jump("report", "--metrics", str(tmp_path / "none.json"), "--out", str(tmp_path), check=False)
+    assert r.returncode == 2 and "evaluation matrix not found" in r.stderr and "Traceback" not in r.stderr
