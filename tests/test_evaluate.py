@@ -44,8 +44,10 @@ def test_cycles_survival_apex_and_switch_figures(params):
     assert three["success_rate"] == surv[-1]
     assert three["apex_m_mean_per_cycle"][0] == pytest.approx(one["apex_m_mean"], abs=0.02)
     assert three["apex_m_mean_per_cycle"][1] > 1.8  # the second jump leaves the floor (~1.98 m today)
-    for k in ("landing_x_m_mean", "landing_y_m_std", "switch_action_jump_max"):
+    for k in ("landing_x_m_mean", "landing_y_m_std"):  # the landing figures are the first jump's
         assert three[k] == one[k]
+    for t, jump_max in one["switch_action_jump_max"].items():  # a max over every cycle's switches
+        assert three["switch_action_jump_max"][t] >= jump_max
     for k in ("switch_roll_rate_jump_max", "switch_pitch_rate_jump_max"):
         assert all(v > 0 for v in one[k].values()), k  # every switch happened and moved the base
     # the robot starts on the spot it takes off from (within a few cm): both landing figures agree
