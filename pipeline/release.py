@@ -142,6 +142,15 @@ def release_corrector(src: Path, dst: Path) -> None:
         "seed above; the search labels of BC came from seeds 50000+, the harvest from seed 0. Evaluation",
         "seeds (params evaluate.seeds: 1, 2, 3) are none of these: no evaluated start was seen in training.",
     ]
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
+    write_corrector_evaluation(dst)
+
+
+def write_corrector_evaluation(dst: Path) -> None:
+    """(Re)write the evaluation section of ``dst/MODEL_CARD.md`` from ``dst/eval.json`` (the matrix
+    of :func:`pipeline.evaluate.evaluate_matrix`), keeping the card's text above it."""
+    card = dst / "MODEL_CARD.md"
+    lines = card.read_text().split("\n## Evaluation")[0].rstrip("\n").split("\n")
     if (dst / "eval.json").exists():
         from pipeline.evaluate import matrix_table
 
@@ -153,5 +162,9 @@ def release_corrector(src: Path, dst: Path) -> None:
             f"{first['episodes'] // len(first['seeds'])}, the same starts for every variant)",
             "",
             matrix_table(ev),
+            "",
+            "Five jumps in a row (`nominal_5_cycles`), the posture discontinuity at each switch, the landing",
+            "point against the start and the disturbance sweep (`sweep.json`), with plots and the rendered",
+            "jump: `jump report --controller models/release` (-> `reports/quick/report.md`).",
         ]
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")

@@ -247,8 +247,8 @@ def results_table(metrics: dict[str, Any]) -> str:
     lines.append("")
     lines.append(
         f"Success rates, mean over seeds {seeds} ({c0['episodes']} episodes per cell, the same starts for "
-        "every variant); the paper's figures beside them, per-seed values and the plots: "
-        "[reports/report.md](reports/report.md)."
+        "every variant); the paper's figures beside them, per-seed values and the plots are in the "
+        "report (`reports/report.md`)."
     )
     return "\n".join(lines) + "\n"
 
