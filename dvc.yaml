@@ -262,9 +262,9 @@ stages:
           cache: false
 
   sweep:
-    cmd: python -m stages.sweep
+    cmd: python -m stages.evaluate sweep
     deps:
-      - stages/sweep.py
+      - stages/evaluate.py
       - pipeline/evaluate.py
       - pipeline/search_teacher.py
       - pipeline/composed.py

@@ -1,4 +1,6 @@
-"""DVC stage `evaluate`: every variant x condition on the evaluation seeds -> reports/metrics.json."""
+"""DVC stages `evaluate` and `sweep`: every variant x condition on the evaluation seeds ->
+reports/metrics.json (``python -m stages.evaluate``), and every variant x Table 2 factor of
+``params.sweep`` -> reports/sweep.json (``python -m stages.evaluate sweep``)."""
 
 from __future__ import annotations
 
@@ -7,23 +9,25 @@ from pathlib import Path
 
 from pipeline.cli import write_json
 from pipeline.config import load_params
-from pipeline.evaluate import VARIANTS, cell_line, evaluate_matrix
+from pipeline.evaluate import VARIANTS, cell_line, evaluate_matrix, evaluate_sweep
+
+RUNS = {"matrix": (evaluate_matrix, "reports/metrics.json"), "sweep": (evaluate_sweep, "reports/sweep.json")}
 
 
 def main(
+    kind: str = "matrix",
     controller: str = "models/experts",
     correctors: str = "models/corrector",
-    out: str = "reports/metrics.json",
     params_path: str = "params.yaml",
 ) -> None:
-    dirs = {v: Path(correctors) / v for v in VARIANTS}
-    matrix = evaluate_matrix(
+    run, out = RUNS[kind]
+    result = run(
         Path(controller),
         load_params(params_path),
-        corrector_dirs=dirs,
+        corrector_dirs={v: Path(correctors) / v for v in VARIANTS},
         progress=lambda v, c, cell: print(cell_line(v, c, cell), flush=True),
     )
-    write_json(Path(out), matrix)
+    write_json(Path(out), result)
 
 
 if __name__ == "__main__":
