@@ -99,7 +99,7 @@ def repro(tmp_path_factory):
     ):
         subprocess.run(cmd, cwd=copy, check=True, capture_output=True, env={**os.environ, **_GIT_ID})
     t0 = time.perf_counter()
-    r = dvc(copy, "repro")
+    r = dvc(copy, "repro", "--force")  # every stage, whatever the committed dvc.lock holds
     print(f"\nsmoke dvc repro: {time.perf_counter() - t0:.0f} s")
     return copy, r.stdout
 
