@@ -26,7 +26,7 @@ SMOKE = {
     "train": {"warm_start": "models/release"},
     "bench": {"env_steps": 20, "raw_steps": 2000, "dummyvec_steps": 10},
     "corrector": {"search": {"starts_smoke": 4, "grid": [-0.6, 0.6]}},
-    "evaluate": {"episodes": 4, "seeds": [1], "max_time": 3.0},
+    "evaluate": {"episodes": 4, "seeds": [1], "max_time": 1.6},  # a cycle takes ~1.4 s
     "sweep": {"scales": [0.0, 1.0], "seeds": [4], "episodes": 4, "variants": ["hard", "rl"]},
     "report": {
         "envs": 2,

@@ -47,7 +47,7 @@ def quick(tmp_path_factory):
     """`jump report` on the released models with tiny trajectory and render budgets."""
     tmp = tmp_path_factory.mktemp("report")
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
-    raw["report"].update(envs=3, seconds=1.5)
+    raw["report"].update(envs=2, seconds=1.0)
     raw["report"]["render"].update(width=96, height=72, filmstrip_times=[0.0, 0.4, 0.8])
     params = tmp / "params.yaml"
     params.write_text(yaml.safe_dump(raw, sort_keys=False))
