@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from pipeline import keys as K
-from pipeline.errors import JumpError
+from pipeline.errors import JumpError, read_json
 
 FPS = 100
 ROBOT_TYPE = "onelegjump"
@@ -255,13 +255,6 @@ def _non_finite(obj: Any, key: str = "") -> str | None:
     return None
 
 
-def _read_json(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise JumpError(f"{path}: not valid JSON ({exc.__class__.__name__})") from None
-
-
 def verify_dataset(root: Path) -> dict[str, Any]:
     """Check a LeRobot v3 dataset on disk without LeRobot: every parquet file under ``data/`` and
     ``meta/`` opens and decodes; the data columns match ``meta/info.json``'s features; the rows
@@ -273,7 +266,7 @@ def verify_dataset(root: Path) -> dict[str, Any]:
     info_f = root / "meta" / "info.json"
     if not info_f.exists():
         raise JumpError(f"not a LeRobot dataset: {root} (meta/info.json missing)")
-    info = _read_json(info_f)
+    info = read_json(info_f)
     for k in ("total_episodes", "total_frames", "features", "data_path"):
         if k not in info:
             raise JumpError(f"{info_f}: key {k!r} missing")
@@ -371,7 +364,7 @@ def verify_dataset(root: Path) -> dict[str, Any]:
     stats_f = root / "meta" / "stats.json"
     if not stats_f.exists():
         raise JumpError(f"{stats_f}: missing")
-    stats = _read_json(stats_f)
+    stats = read_json(stats_f)
     bad = _non_finite(stats)
     if bad:
         raise JumpError(f"{stats_f}: not finite: {bad}")

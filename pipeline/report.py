@@ -18,7 +18,6 @@ rendering. Outputs, under ``out``:
 from __future__ import annotations
 
 import csv
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -27,7 +26,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from pipeline.config import Params
-from pipeline.errors import JumpError
+from pipeline.errors import JumpError, read_json
 from pipeline.evaluate import VARIANTS, evaluate, matrix_table
 from pipeline.transitions import TRANSITIONS
 
@@ -48,15 +47,6 @@ README_END = "<!-- results:end -->"
 FIGURES = "figures"
 #: the PNG plots under ``figures/`` (plus ``jump.mp4``)
 FIGURE_NAMES = ("training_curves", "height", "trajectories_3d", "corrections", "cycles", "sweep", "filmstrip")
-
-
-def _read_json(path: Path, what: str) -> dict[str, Any]:
-    if not path.exists():
-        raise JumpError(f"{what} not found: {path}")
-    try:
-        return json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise JumpError(f"{path}: not valid JSON ({exc.msg})") from None
 
 
 def _save(fig: Figure, path: Path) -> Path:
@@ -220,17 +210,21 @@ def plot_sweep(sweep: dict[str, dict[str, dict[str, Any]]], path: Path) -> Path:
 
 
 # ----------------------------------------------------------------------------------------- tables
+def _md_table(header: list[str]) -> list[str]:
+    """A markdown table's first two lines: the header and its separator."""
+    return ["| " + " | ".join(header) + " |", "| --- " * len(header) + "|"]
+
+
 def _f(x: float, fmt: str = ".3f") -> str:
     return "n/a" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, fmt)
 
 
 def results_table(metrics: dict[str, Any]) -> str:
     """The README's results table: success per condition and the nominal jump, per variant."""
-    lines = [
-        "| variant | nominal | Table 2 | 2× Table 2 | 5 jumps, nominal | nominal apex (m) | "
-        "nominal landing vs start x / y (m) |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
-    ]
+    lines = _md_table(
+        ["variant", "nominal", "Table 2", "2× Table 2", "5 jumps, nominal", "nominal apex (m)",
+         "nominal landing vs start x / y (m)"]
+    )  # fmt: skip
     for v, c in metrics.items():
         cells = [
             c[k]["success_rate"] if k in c else None
@@ -256,8 +250,7 @@ def results_table(metrics: dict[str, Any]) -> str:
 def paper_table(metrics: dict[str, Any]) -> str:
     """Our cells beside what the paper reports."""
     vs = list(metrics)
-    head = "| | paper, no corrector | paper, corrector | " + " | ".join(vs) + " |"
-    lines = [head, "| --- " * (3 + len(vs)) + "|"]
+    lines = _md_table(["", "paper, no corrector", "paper, corrector", *vs])
 
     def row(name: str, ph: str, pc: str, fn: Callable[[dict[str, Any]], str]) -> None:
         lines.append(f"| {name} | {ph} | {pc} | " + " | ".join(fn(metrics[v]) for v in vs) + " |")
@@ -296,11 +289,10 @@ def paper_table(metrics: dict[str, Any]) -> str:
 
 
 def posture_table(metrics: dict[str, Any]) -> str:
-    lines = [
-        "| variant | condition | roll-rate jump t31 / t12 / t23 (rad/s) | pitch-rate jump t31 / t12 / t23 | "
-        "action jump t31 / t12 / t23 |",
-        "| --- | --- | --- | --- | --- |",
-    ]
+    lines = _md_table(
+        ["variant", "condition", "roll-rate jump t31 / t12 / t23 (rad/s)", "pitch-rate jump t31 / t12 / t23",
+         "action jump t31 / t12 / t23"]
+    )  # fmt: skip
     for v, conds in metrics.items():
         for c in ("nominal", "disturbed"):
             r = conds[c]
@@ -313,10 +305,9 @@ def posture_table(metrics: dict[str, Any]) -> str:
 
 
 def landing_table(metrics: dict[str, Any]) -> str:
-    lines = [
-        "| variant | condition | landed | vs takeoff x / y (m) | vs start (target) x / y (m) |",
-        "| --- | --- | --- | --- | --- |",
-    ]
+    lines = _md_table(
+        ["variant", "condition", "landed", "vs takeoff x / y (m)", "vs start (target) x / y (m)"]
+    )
     for v, conds in metrics.items():
         for c in ("nominal", "disturbed"):
             r = conds[c]
@@ -330,10 +321,7 @@ def landing_table(metrics: dict[str, Any]) -> str:
 
 
 def cycles_table(metrics: dict[str, Any], condition: str) -> str:
-    lines = [
-        "| variant | success | completed after cycle 1, 2, ... | apex per cycle (m) |",
-        "| --- | --- | --- | --- |",
-    ]
+    lines = _md_table(["variant", "success", "completed after cycle 1, 2, ...", "apex per cycle (m)"])
     for v, conds in metrics.items():
         r = conds.get(condition)
         if r is None:
@@ -351,10 +339,7 @@ def _scatter(c: dict[str, Any]) -> float:
 
 def sweep_table(sweep: dict[str, dict[str, dict[str, Any]]]) -> str:
     scales = list(next(iter(sweep.values())))
-    lines = [
-        "| variant | " + " | ".join(f"{s}× Table 2" for s in scales) + " |",
-        "| --- " * (1 + len(scales)) + "|",
-    ]
+    lines = _md_table(["variant", *(f"{s}× Table 2" for s in scales)])
     for v, cells in sweep.items():
         lines.append(
             f"| {v} | "
@@ -443,11 +428,11 @@ def build_report(
     progress: Callable[[str], None] = lambda s: None,
 ) -> Path:
     """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path."""
-    metrics = _read_json(metrics_path, "evaluation matrix")
+    metrics = read_json(metrics_path, "evaluation matrix")
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
         raise JumpError(f"{metrics_path}: not an evaluation matrix (expected hard, ... x nominal, disturbed)")
-    sweep = _read_json(sweep_path, "sweep") if sweep_path is not None and sweep_path.exists() else None
+    sweep = read_json(sweep_path, "sweep") if sweep_path is not None and sweep_path.exists() else None
     fig_dir = out / FIGURES
     fig_dir.mkdir(parents=True, exist_ok=True)
     dt = params.env.control_dt
@@ -462,12 +447,8 @@ def build_report(
     plot_training_curves(curves, fig_dir / "training_curves.png")
     progress("training curves")
 
-    variants = [
-        v
-        for v in VARIANTS
-        if v in metrics
-        and (v in ("hard", "teacher") or (correctors.get(v, Path("/nonexistent")) / "model.zip").exists())
-    ]
+    trained = {v for v, d in correctors.items() if (d / "model.zip").exists()}
+    variants = [v for v in VARIANTS if v in metrics and (v in ("hard", "teacher") or v in trained)]
     trajs = run_trajectories(controller, correctors, params, variants, progress)
     plot_height(trajs, dt, fig_dir / "height.png")
     plot_trajectories_3d(trajs, fig_dir / "trajectories_3d.png")
