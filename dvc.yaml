@@ -28,8 +28,8 @@ stages:
       - reports/bench_ppo.json:
           cache: false
 
-  train_pushoff:
-    cmd: python -m stages.train_expert pushoff
+  train_pushoff_crouch:
+    cmd: python -m stages.train_expert pushoff pushoff_crouch
     deps:
       - stages/train_expert.py
       - pipeline/experts.py
@@ -48,9 +48,9 @@ stages:
       - phases.success
       - train
     outs:
-      - models/experts/pushoff
+      - models/experts/pushoff_crouch
     plots:
-      - reports/curves/pushoff.csv:
+      - reports/curves/pushoff_crouch.csv:
           cache: false
           x: timesteps
           y: reward_norm
@@ -67,7 +67,7 @@ stages:
       - pipeline/rewards.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
-      - models/experts/pushoff
+      - models/experts/pushoff_crouch
     params:
       - seed
       - profile
@@ -110,6 +110,40 @@ stages:
       - models/experts/landing
     plots:
       - reports/curves/landing.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+
+  train_pushoff:
+    cmd: python -m stages.train_pushoff
+    deps:
+      - stages/train_pushoff.py
+      - stages/train_expert.py
+      - pipeline/experts.py
+      - pipeline/banks.py
+      - pipeline/composed.py
+      - pipeline/transitions.py
+      - pipeline/env.py
+      - pipeline/sim.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
+      - models/experts/pushoff_crouch
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - seed
+      - profile
+      - env
+      - phases
+      - train
+      - transitions
+      - repeat
+    outs:
+      - models/experts/pushoff
+    plots:
+      - reports/curves/pushoff.csv:
           cache: false
           x: timesteps
           y: reward_norm

@@ -21,7 +21,7 @@ phases:
   pushoff:
     max_steps: 100          # 1.0 s
     targets:
-      top_height: 2.5       # P_dh, scored on the ballistic apex h + max(vz,0)^2 / 2g (extension)
+      top_height: 2.5       # P_dh, scored on the ballistic apex h + max(vz_CoM,0)^2 / 2g (extension)
       body_length: 1.80     # R_dh, |top - foot| fully extended
       foot_height: 0.0      # F_dh
       joint_angles: [0.0, 0.0, 0.0, 0.0, 0.0, -0.3]
@@ -75,8 +75,8 @@ phases:
     heading_frame: false
     omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
     weights: {v: 0.05, h: 0.15, p: 0.35, c: 0.4, a: 0.1, w: 0.1}
-    init:                   # the released push-off expert's takeoffs, plus noise
-      from_expert: models/experts/pushoff
+    init:                   # the crouch-trained push-off expert's takeoffs, plus noise
+      from_expert: models/experts/pushoff_crouch
       squat: [0.0, 0.0]
       joint_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
       joint_noise: 0.03
@@ -172,6 +172,16 @@ transitions:
   # the cycle starts with a 3 -> 1 switch (the robot starts crouched, where a landing ends), so the
   # first push-off has its t31 window like every later one: where Table 2's start errors can be met
   start_window: true
+
+# Repeated jumping (extension; pipeline/banks.py make_chain_bank, DVC stage train_pushoff): the
+# push-off expert trained from crouches (models/experts/pushoff_crouch, which the flight starts from)
+# goes on with its fine-tune settings, a chain_fraction of its starts being the chain's 3 -> 1
+# hand-overs (the landing expert's states when the settle guard fires), the rest its crouches.
+repeat:
+  chain_fraction: 0.5
+  bank_cycles: 1          # 3 -> 1 hand-overs of the chain's first bank_cycles jumps
+  timesteps_smoke: 6400
+  timesteps_full: 1500000
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

@@ -1,9 +1,11 @@
 """Start banks: the hand-over states the flight and landing episodes start from, as data.
 
 The flight starts where the push-off expert takes off, the landing where the flight expert reaches
-the 2 -> 3 guard. Those states are made once, by running the upstream expert, and stored beside the
-expert trained on them (``<expert>/start_bank.npz``), so judging or re-running an expert needs its
-bank file, not the upstream policy. The training stage writes the bank; the release copies it.
+the 2 -> 3 guard; with ``repeat`` the push-off also starts where the chain's landing settles (the
+3 -> 1 guard, :func:`make_chain_bank`), so it learns to jump again. Those states are made once,
+by running the upstream expert, and stored beside the expert trained on them
+(``<expert>/start_bank.npz``), so judging or re-running an expert needs its bank file, not the
+upstream policy. The training stage writes the bank; the release copies it.
 
 A bank file holds::
 
@@ -180,3 +182,59 @@ def make_bank(phase: str, params: Params, upstream_dir: str | Path | None = None
         "chain_states": None if chain is None else int(len(chain)),
     }
     return StartBank(states, chain, meta)
+
+
+def chain_handover_states(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    cycles: int = 1,
+    n: int = BANK_ENVS,
+    seed: int = BANK_SEED,
+) -> np.ndarray:
+    """States (m, 22) in which the composed chain (hard switching, nominal push-off starts) hands
+    over from landing to push-off: the landing expert's states when the 3 -> 1 settle guard fires,
+    in each of the first ``cycles`` jump cycles of n envs (an env that falls hands over no more).
+    ``experts``: {1: push-off, 2: flight, 3: landing}. Deterministic for a seed."""
+    from pipeline.composed import ComposedController
+
+    ctl = ComposedController(experts, params, num_envs=n, seed=seed)
+    got: list[np.ndarray] = []
+    count = np.zeros(n, np.int64)
+    steps_per_cycle = round(6.0 / params.env.control_dt)  # the evaluation's 6 s per cycle
+    for _ in range(cycles * steps_per_cycle):
+        rec = ctl.step()
+        m = (rec.switched == 0) & ctl.alive & (count < cycles)
+        if m.any():
+            got.append(rec.next_state[m])
+            count[m] += 1
+        if not (ctl.alive & (count < cycles)).any():
+            break
+    if count.sum() < 10:
+        raise JumpError(f"the chain hands over 3 -> 1 in only {count.sum()} of {n * cycles} cycles")
+    return np.concatenate(got)
+
+
+def make_chain_bank(
+    params: Params, pushoff: str | Path, flight: str | Path, landing: str | Path
+) -> StartBank:
+    """The push-off's bank (``repeat``): the chain of these three expert folders run for
+    ``repeat.bank_cycles`` cycles, every 3 -> 1 hand-over kept (:func:`chain_handover_states`)."""
+    from pipeline.experts import load_expert
+
+    dirs = {1: Path(pushoff), 2: Path(flight), 3: Path(landing)}
+    experts = {k: load_expert(d) for k, d in dirs.items()}
+    cycles = params.repeat.bank_cycles if params.repeat is not None else 1
+    states = chain_handover_states(experts, params, cycles=cycles)
+    meta = {
+        "phase": "pushoff",
+        "source_experts": {k: str(d) for k, d in dirs.items()},
+        "source_phase": "landing",
+        "source_params_hash": {k: e.meta.get("params_hash") for k, e in experts.items()},
+        "cycles": cycles,
+        "envs": BANK_ENVS,
+        "seed": BANK_SEED,
+        "states": int(len(states)),
+        "chain_states": None,
+    }
+    return StartBank(states, None, meta)

@@ -229,6 +229,29 @@ class TrainConfig:
 
 
 @dataclass(frozen=True)
+class RepeatConfig:
+    """Repeated jumping (extension, ``pipeline/banks.py: make_chain_bank``): the push-off expert goes
+    on from the crouch-trained one (``models/experts/pushoff_crouch``) for ``timesteps_<profile>``
+    more steps with its fine-tune settings, a ``chain_fraction`` of its starts drawn from the
+    chain's 3 -> 1 hand-overs (the landing expert's states when the settle guard fires, grounded,
+    plus the push-off's ``init.*_noise``) and the rest from its crouches."""
+
+    chain_fraction: float
+    timesteps_smoke: int
+    timesteps_full: int
+    #: the bank's chain runs this many jump cycles and keeps every 3 -> 1 hand-over (1: the first)
+    bank_cycles: int = 1
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.chain_fraction <= 1.0:
+            raise ConfigError(
+                f"params.yaml: 'repeat.chain_fraction' must be in [0, 1], got {self.chain_fraction}"
+            )
+        if self.bank_cycles < 1:
+            raise ConfigError(f"params.yaml: 'repeat.bank_cycles' must be >= 1, got {self.bank_cycles}")
+
+
+@dataclass(frozen=True)
 class DisturbanceConfig:
     """Table 2: (mean, std) of each initial-state error magnitude."""
 
@@ -385,6 +408,7 @@ class Params:
     evaluate: EvaluateConfig
     sweep: SweepConfig
     report: ReportConfig
+    repeat: RepeatConfig | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:
@@ -416,6 +440,12 @@ class Params:
         if prof not in ("smoke", "full"):
             raise ConfigError(f"unknown profile {prof!r}; expected smoke or full")
         return ft.timesteps_smoke if prof == "smoke" else ft.timesteps_full
+
+    def repeat_budget(self, profile: str | None = None) -> int:
+        """Timesteps of the push-off's repeat leg (0: none), see :class:`RepeatConfig`."""
+        if self.repeat is None:
+            return 0
+        return self.profile_value(self.repeat.timesteps_smoke, self.repeat.timesteps_full, profile)
 
     def _with_phase(self, phase: str, cfg: PhaseConfig) -> Params:
         return dataclasses.replace(self, phases=dataclasses.replace(self.phases, **{phase: cfg}))

@@ -3,7 +3,8 @@
 Both run the same :class:`PhaseCore` (N simulations of :class:`pipeline.sim.RobotBatch` plus a
 :class:`pipeline.phases.PhaseTask`), so env 0 of a batched env seeded ``s`` and a gymnasium env
 seeded ``s`` step identically for the same actions. Env ``i`` of a batch seeded ``s`` draws its
-initial states from ``numpy.random.default_rng(s + i)``.
+initial states from ``numpy.random.default_rng([s, i])`` (:func:`env_rng`): no two (seed, env)
+pairs share a stream, so figures on seeds s and s + 1 are independent.
 
 Observations are the paper's 22-d state (:mod:`pipeline.state`) as float32; actions are 6 values
 in [-1, 1] scaled by the motor gears to joint torques. ``infos`` carry each reward term as
@@ -35,8 +36,15 @@ OBS_SPACE = spaces.Box(-np.inf, np.inf, shape=(S.STATE_DIM,), dtype=np.float32)
 ACT_SPACE = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
 TERM_KEYS = tuple(f"reward/{k}" for k in REWARD_TERMS)
 #: initial states drawn (and grounded) per env at a time; env i's k-th episode starts from the
-#: k-th draw of default_rng(seed + i), whatever the bank size or the other envs do.
+#: k-th draw of env_rng(seed, i), whatever the bank size or the other envs do.
 INIT_BANK = 16
+
+
+def env_rng(seed: int | None, i: int) -> np.random.Generator:
+    """The start-state stream of env ``i`` of a batch seeded ``seed``: ``default_rng([seed, i])``,
+    a stream no other (seed, env) pair shares (``seed + i`` would give seeds s and s + 1 all but one
+    env's stream in common). ``None``: fresh OS entropy."""
+    return np.random.default_rng(None if seed is None else [int(seed), int(i)])
 
 
 def check_actions(actions: Any, num_envs: int) -> np.ndarray:
@@ -71,6 +79,9 @@ class PhaseCore:
                 self.task.bank = load_bank(start_bank).states
             else:
                 self.task.bank = np.asarray(start_bank, np.float64)
+        elif start_bank is not None:  # push-off: the chain's 3 -> 1 hand-overs, mixed with crouches
+            bank = load_bank(start_bank).states if isinstance(start_bank, str | Path) else start_bank
+            self.task.bank = np.asarray(bank, np.float64)
         env = self.params.env
         self.sim = RobotBatch(
             num_envs=num_envs,
@@ -83,16 +94,17 @@ class PhaseCore:
         self.max_tilt = np.zeros(num_envs)
         self.touched = np.zeros(num_envs, bool)
         self.prev_action = np.zeros((num_envs, 6))
-        self._rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(num_envs)]
+        self._rngs = [env_rng(seed, i) for i in range(num_envs)]
         nstate = self.sim.batch.nstate
         self._bank_rows = np.empty((num_envs, INIT_BANK, nstate))
         self._bank_obs = np.empty((num_envs, INIT_BANK, S.STATE_DIM))
         self._bank_next = np.full(num_envs, INIT_BANK, np.int64)
 
     def seed(self, seeds: Sequence[int | None]) -> None:
+        """Env i's stream becomes :func:`env_rng` (seeds[i], i) (None: left as it is)."""
         for i, s in enumerate(seeds):
             if s is not None:
-                self._rngs[i] = np.random.default_rng(s)
+                self._rngs[i] = env_rng(s, i)
                 self._bank_next[i] = INIT_BANK
 
     def _refill(self, i: int) -> None:
@@ -246,7 +258,7 @@ class BatchedJumpEnv(SingleObjectVecEnv):
         phase: ``pushoff``, ``flight`` or ``landing``.
         num_envs: N (default ``params.env.num_envs``, 100).
         params: validated params (default: ``params.yaml`` in the working directory).
-        seed: base seed; env i uses ``seed + i``.
+        seed: base seed; env i draws from ``default_rng([seed, i])`` (:func:`env_rng`).
         nthread: MuJoCo batch threads (default ``params.env.nthread``).
         start_bank: flight / landing: the hand-over states to start from, (m, 22) (default: the
             released expert's bank, :mod:`pipeline.banks`).
@@ -280,6 +292,14 @@ class BatchedJumpEnv(SingleObjectVecEnv):
     def model(self):
         return self.core.sim.model
 
+    def seed(self, seed: int | None = None) -> Sequence[None | int]:
+        """SB3's ``VecEnv.seed``: every env's stream becomes ``env_rng(seed, i)`` at the next reset
+        (SB3's own default, ``seed + i`` per env, would share streams across seeds)."""
+        if seed is None:
+            seed = int(np.random.randint(0, np.iinfo(np.uint32).max, dtype=np.uint32))
+        self._seeds = [seed] * self.num_envs
+        return self._seeds
+
     def reset(self) -> np.ndarray:
         self.core.seed(self._seeds)
         self._reset_seeds()
@@ -309,9 +329,9 @@ class BatchedJumpEnv(SingleObjectVecEnv):
         idx = np.flatnonzero(done)
         if idx.size:
             terminal = obs[idx].astype(np.float32)
-            apex = ballistic_apex(obs[idx])
-            tilt = np.rad2deg(self.core.max_tilt[idx])
             kin = self.core.sim.kinematics()
+            apex = ballistic_apex(obs[idx], kin.com_vel[idx, 2])
+            tilt = np.rad2deg(self.core.max_tilt[idx])
             com_foot = np.linalg.norm(kin.com_foot_xy()[idx], axis=1)
             self.stats.add_episodes(r, idx, self.core.steps[idx], self._ep_return[idx])
             for j, i in enumerate(idx):

@@ -43,7 +43,6 @@ from pipeline.config import Params, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts import Expert, load_expert
-from pipeline.rewards import ballistic_apex
 
 #: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
 NEAR_START_M = 0.10
@@ -93,6 +92,7 @@ def _figures(
     rec: dict[str, np.ndarray] = {k: np.zeros(n, bool) for k in ("success", "fall", "blowup", "truncated")}
     steps = np.zeros(n, int)
     com_foot = np.zeros(n)
+    apex_all = np.zeros(n)
     ret = np.zeros(n)
     while active.any():
         obs, rew, done, infos = env.step(expert.act(obs))
@@ -112,6 +112,7 @@ def _figures(
             rec["truncated"][i] = info["TimeLimit.truncated"]
             steps[i] = info["episode_steps"]
             com_foot[i] = info["com_foot_m"]
+            apex_all[i] = info["apex_m"]
         active &= ~done
     out: dict[str, Any] = {
         "success_rate": float(rec["success"].mean()),
@@ -126,7 +127,7 @@ def _figures(
     }
     if phase == "pushoff":
         took_off = ~rec["fall"] & ~rec["blowup"] & ~rec["truncated"]
-        apex = ballistic_apex(final)[took_off]
+        apex = apex_all[took_off]  # the env's: the top's apex if the CoM flew ballistically
         target = params.phase("pushoff").targets.top_height
         tilt = np.rad2deg(np.maximum(np.abs(final[:, S.ROLL]), np.abs(final[:, S.PITCH])))[took_off]
         out.update(

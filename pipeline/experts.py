@@ -33,7 +33,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from pipeline import state as S
-from pipeline.banks import PREVIOUS_PHASE, make_bank
+from pipeline.banks import PREVIOUS_PHASE, make_bank, make_chain_bank
 from pipeline.config import REWARD_TERMS, Params, PPOConfig, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
@@ -69,8 +69,9 @@ _HASH_OPTIONAL_PHASE = {
 }
 
 
-def params_hash(params: Params, phase: str) -> str:
-    """Short hash of everything that defines an expert: env, its phase, PPO settings."""
+def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
+    """Short hash of everything that defines an expert: env, its phase, PPO settings (and, for the
+    push-off's repeat leg, ``repeat``)."""
     ph = asdict(params.phase(phase))
     for k, neutral in _HASH_OPTIONAL_INIT.items():
         if ph["init"].get(k) == neutral:
@@ -81,6 +82,8 @@ def params_hash(params: Params, phase: str) -> str:
     spec = {"env": asdict(params.env), "phase": ph, "ppo": asdict(params.train.ppo)}
     if params.train.warm_start:  # only when set: the hashes of experts trained from scratch stay
         spec["warm_start"] = params.train.warm_start
+    if repeat:
+        spec["repeat"] = asdict(params.repeat) if params.repeat is not None else None
     blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -390,6 +393,39 @@ def train_expert(
     return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir)
 
 
+def train_pushoff_repeat(
+    params: Params,
+    out_dir: Path,
+    *,
+    crouch: Path,
+    flight: Path,
+    landing: Path,
+    timesteps: int,
+    seed: int = 0,
+    resume: bool = False,
+    num_envs: int | None = None,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """The push-off that jumps again (``params.repeat``): PPO goes on from the crouch-trained
+    push-off expert in ``crouch`` for ``timesteps`` more steps, with its fine-tune settings, from
+    a ``repeat.chain_fraction`` share of the chain's 3 -> 1 hand-overs (the chain of ``crouch``,
+    ``flight`` and ``landing``; the bank is written to ``out_dir/start_bank.npz``) and its crouches
+    for the rest (env seed ``seed + 2``). Returns the meta dict."""
+    if params.repeat is None:
+        raise JumpError("params.yaml has no 'repeat' block (the push-off's repeat leg)")
+    if timesteps <= 0:
+        raise JumpError(f"repeat timesteps must be > 0, got {timesteps}")
+    crouch = Path(crouch)
+    if not (crouch / "model.zip").is_file():
+        raise JumpError(f"no crouch-trained push-off expert at {crouch} (model.zip missing)")
+    bank = make_chain_bank(params, crouch, flight, landing)
+    bank.save(Path(out_dir))
+    done = int(json.loads((crouch / "meta.json").read_text())["timesteps"])
+    leg = params.finetune_leg("pushoff")
+    args = (resume, num_envs, progress, bank.states, crouch)
+    return _train_leg("pushoff", leg, Path(out_dir), done + timesteps, seed + 2, *args, repeat=True)
+
+
 def _train_leg(
     phase: str,
     params: Params,
@@ -401,10 +437,12 @@ def _train_leg(
     progress: Any,
     start_bank: np.ndarray | None,
     init_from: Path | None,
+    *,
+    repeat: bool = False,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
-    counter), else from scratch."""
+    counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``)."""
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -412,7 +450,7 @@ def _train_leg(
     meta = {
         "phase": phase,
         "seed": seed,
-        "params_hash": params_hash(params, phase),
+        "params_hash": params_hash(params, phase, repeat=repeat),
         "total_timesteps": total_timesteps,
         "sb3_algo": "PPO",
         "num_envs": num_envs or params.env.num_envs,

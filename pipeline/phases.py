@@ -67,8 +67,13 @@ class PhaseTask:
         if self.phase == "landing" and self.cfg.settle is None:
             raise ConfigError("the params lack the key 'phases.landing.settle'")
         self._lo, self._span = self._init_bounds()
-        #: states to start from (n, 22) when ``init.from_expert`` is set; filled by the env
+        #: states to start from (n, 22) when ``init.from_expert`` is set, or the push-off's chain
+        #: bank (its 3 -> 1 hand-overs, ``repeat``); filled by the env
         self.bank: np.ndarray | None = None
+        #: the share of starts drawn from ``bank`` (the rest: the phase's own crouches); push-off
+        #: starts from a bank are grounded (foot on the floor), the others' are exact
+        rep = params.repeat
+        self.bank_fraction = (rep.chain_fraction if rep is not None else 0.0) if phase == "pushoff" else 1.0
         #: flight starts off the floor by at least the takeoff guard's clearance: the joint noise
         #: added to a takeoff state can lower the toe into touchdown range (an instant "landing")
         self.min_foot_clearance = (
@@ -103,10 +108,28 @@ class PhaseTask:
         velocity noise (3); vz; base angular velocity (3); joint velocities (6); foot clearance.
         Each is uniform on its range in ``params.phases.<phase>.init`` (noise: symmetric +-).
         """
-        x = self._lo + u * self._span
-        n = u.shape[0]
-        if self.bank is not None:
-            return self._from_bank(u, x)
+        if self.bank is not None and self.bank_fraction >= 1.0:
+            return self._from_bank(u, self._lo + u * self._span)
+        if self.bank is not None and self.bank_fraction > 0.0:
+            # u[:, 0] picks the source and, rescaled, the bank row or the squat depth
+            f = self.bank_fraction
+            use = u[:, 0] < f
+            u = u.copy()
+            u[:, 0] = np.where(use, u[:, 0] / f, (u[:, 0] - f) / (1.0 - f))
+            x = self._lo + u * self._span
+            q_c, v_c, c_c = self._crouch(x)
+            q_b, v_b, _ = self._from_bank(u, x)
+            c_b = np.zeros(len(u))  # grounded: a 3 -> 1 hand-over stands on its foot
+            return (
+                np.where(use[:, None], q_b, q_c),
+                np.where(use[:, None], v_b, v_c),
+                np.where(use, c_b, c_c),
+            )
+        return self._crouch(self._lo + u * self._span)
+
+    def _crouch(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The phase's own start (squat pose + offsets + noise) from the scaled draws x (n, 24)."""
+        n = x.shape[0]
         qpos = np.zeros((n, 13))
         qpos[:, 7:13] = squat_pose(x[:, 0]) + self._joint_offset + x[:, 1:7]
         qpos[:, 3:7] = rpy_to_quat(x[:, 7:10])

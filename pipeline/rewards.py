@@ -7,6 +7,7 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
 * ``r_h = exp(-w_h (|P_dh - P_h|^2 + |R_dh - R_h|^2 + |F_dh - F_h|^2))`` -- top height, body length
   (|top - foot|) and foot height against the phase targets. Extensions: with
   ``ballistic_height`` the top height is scored on the ballistic apex ``h + max(vz, 0)^2 / 2g``
+  with vz the CoM's (MuJoCo ``subtreelinvel``)
   (rewards takeoff speed towards the target apex); a target set to ``null`` drops its component;
 * ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 + k_rp (roll^2 + pitch^2)))`` -- posture; roll and
   pitch join with weight ``k_rp = posture_roll_pitch`` (extension; the paper's text: keep the upper
@@ -43,18 +44,23 @@ class Kinematics:
     foot: np.ndarray
     com: np.ndarray
     angmom: np.ndarray  # angular momentum of the whole robot about its CoM, kg m^2/s
+    com_vel: np.ndarray | None = None  # velocity of the CoM, m/s (None: the base's stands in)
 
     def select(self, mask: np.ndarray) -> Kinematics:
-        return Kinematics(self.top[mask], self.foot[mask], self.com[mask], self.angmom[mask])
+        cv = None if self.com_vel is None else self.com_vel[mask]
+        return Kinematics(self.top[mask], self.foot[mask], self.com[mask], self.angmom[mask], cv)
 
     def com_foot_xy(self) -> np.ndarray:
         """Horizontal offset of the CoM from the foot site, (N, 2) m (r_c's error)."""
         return self.com[:, :2] - self.foot[:, :2]
 
 
-def ballistic_apex(state: np.ndarray) -> np.ndarray:
-    """Apex of the top if the body flew ballistically from here: h + max(vz, 0)^2 / 2g, (N,)."""
-    vz = np.maximum(state[:, 3], 0.0)
+def ballistic_apex(state: np.ndarray, com_vz: np.ndarray | None = None) -> np.ndarray:
+    """Apex of the top if the body flew ballistically from here, posture held:
+    h + max(vz, 0)^2 / 2g, (N,), with vz the CoM's vertical velocity ``com_vz`` (N,) when given,
+    else the base's. At takeoff the torso rises ~0.28 m/s faster than the CoM (the leg, the foot
+    at rest, lags), so the base's vz promises ~0.09 m more apex than the flight gives."""
+    vz = np.maximum(state[:, 3] if com_vz is None else com_vz, 0.0)
     return state[:, S.H] + vz * vz / (2 * GRAVITY)
 
 
@@ -78,7 +84,8 @@ def reward_terms(
     v2 = np.einsum("ij,ij->i", v, v)
     h_err = np.zeros(state.shape[0])
     if tg.top_height is not None:
-        h = ballistic_apex(state) if cfg.ballistic_height else state[:, S.H]
+        com_vz = None if kin.com_vel is None else kin.com_vel[:, 2]
+        h = ballistic_apex(state, com_vz) if cfg.ballistic_height else state[:, S.H]
         h_err += (tg.top_height - h) ** 2
     if tg.body_length is not None:
         d = kin.top - kin.foot

@@ -70,7 +70,7 @@ class RobotBatch:
         self._foot_geom = m.geom("foot").id
         self._corners_T = (_CORNERS * m.geom_size[self._foot_geom]).T  # (3, 8)
         self._knee_body = m.body("shank").id
-        self._sens = {n: m.sensor(n).adr[0] for n in ("foot_pos", "com", "top_pos", "angmom")}
+        self._sens = {n: m.sensor(n).adr[0] for n in ("foot_pos", "com", "top_pos", "angmom", "comvel")}
         self._jnt_lo = m.jnt_range[1:, 0].copy()
         self._jnt_hi = m.jnt_range[1:, 1].copy()
         self._warn_seen = self._warning_count()
@@ -94,6 +94,7 @@ class RobotBatch:
             foot=sd[:, self._sens["foot_pos"] : self._sens["foot_pos"] + 3],
             com=sd[:, self._sens["com"] : self._sens["com"] + 3],
             angmom=sd[:, self._sens["angmom"] : self._sens["angmom"] + 3],
+            com_vel=sd[:, self._sens["comvel"] : self._sens["comvel"] + 3],
         )
 
     def foot_min_z(self, ids: np.ndarray | None = None) -> np.ndarray:

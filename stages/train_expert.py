@@ -1,29 +1,46 @@
-"""DVC stage `train_<phase>`: train one expert -> models/experts/<phase>/, curve -> reports/curves/."""
+"""DVC stage `train_<phase>`: train one expert -> models/experts/<name>/, curve -> reports/curves/<name>.csv.
+
+``python -m stages.train_expert PHASE [NAME]``: NAME is the folder under models/experts/ (default
+PHASE; the push-off trained from crouches is ``pushoff_crouch``, see stages/train_pushoff.py).
+"""
 
 from __future__ import annotations
 
 import shutil
 import sys
 from pathlib import Path
+from typing import Any
 
 from pipeline.config import load_params
 from pipeline.experts import stale_checkpoint, train_expert
 
 
-def main(phase: str, params_path: str = "params.yaml") -> None:
-    params = load_params(params_path)
-    out = Path("models/experts") / phase
+def progress_printer(name: str) -> Any:
+    """A progress callback printing a line every 25 updates or 500k steps."""
     last = {"t": 0}
 
     def progress(steps: int, row: dict) -> None:
         if row["update"] % 25 == 0 or steps - last["t"] >= 500_000:
             last["t"] = steps
             print(
-                f"{phase} {steps:>9,} steps  R {row['reward_mean']:.3f}  succ {row['success_rate']:.2f}  "
+                f"{name} {steps:>9,} steps  R {row['reward_mean']:.3f}  succ {row['success_rate']:.2f}  "
                 f"{row['sps']:,.0f} sps",
                 flush=True,
             )
 
+    return progress
+
+
+def copy_curve(out: Path, name: str) -> None:
+    curves = Path("reports/curves")
+    curves.mkdir(parents=True, exist_ok=True)
+    shutil.copy(out / "curve.csv", curves / f"{name}.csv")
+
+
+def main(phase: str, name: str | None = None, params_path: str = "params.yaml") -> None:
+    params = load_params(params_path)
+    name = name or phase
+    out = Path("models/experts") / name
     # resume a killed `dvc repro` from its last checkpoint, unless the params changed since
     if stale_checkpoint(out, params, phase):
         shutil.rmtree(out / "checkpoint")
@@ -37,12 +54,10 @@ def main(phase: str, params_path: str = "params.yaml") -> None:
         finetune_timesteps=params.finetune_budget(phase),
         seed=params.seed,
         resume=True,
-        progress=progress,
+        progress=progress_printer(name),
     )
-    curves = Path("reports/curves")
-    curves.mkdir(parents=True, exist_ok=True)
-    shutil.copy(out / "curve.csv", curves / f"{phase}.csv")
-    print(f"{phase}: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s")
+    copy_curve(out, name)
+    print(f"{name}: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s")
 
 
 if __name__ == "__main__":

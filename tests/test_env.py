@@ -88,6 +88,24 @@ def test_seed_method_reseeds(params):
     np.testing.assert_array_equal(a, env.reset())
 
 
+@pytest.mark.parametrize("phase", ["pushoff", "flight"])
+def test_two_seeds_share_no_start_state(params, phase):
+    """Env i of a batch seeded s draws from its own stream: seeds s and s + 1 (and SB3's
+    ``env.seed``, which PPO calls) give no start state in common."""
+
+    def starts(seed, reseed=False):
+        env = BatchedJumpEnv(phase, num_envs=40, params=params, seed=0 if reseed else seed)
+        if reseed:
+            env.seed(seed)
+        first = env.reset()  # applies env.seed's streams
+        return np.concatenate([first, *(env.core.reset() for _ in range(2))])  # 3 starts per env
+
+    a, b = starts(1), starts(2)
+    gap = np.abs(a[:, None, :] - b[None, :, :]).max(axis=-1)
+    assert gap.min() > 1e-9
+    np.testing.assert_array_equal(starts(2, reseed=True), b)
+
+
 def test_gym_env_steps_like_env_0_of_the_batch(params):
     seed = 11
     batch = BatchedJumpEnv("flight", num_envs=5, params=params, seed=seed)

@@ -37,9 +37,10 @@ SMOKE = {
 STAGES = [
     "bench_env",
     "bench_ppo",
-    "train_pushoff",
+    "train_pushoff_crouch",
     "train_flight",
     "train_landing",
+    "train_pushoff",
     "eval_experts",
     "harvest",
     "search_teacher",
@@ -126,6 +127,11 @@ def test_stage_outputs(repro):
         meta = json.loads((d / "meta.json").read_text())
         assert meta["finetune_from_timesteps"] > 0  # warm start: went on from the released expert
     assert (copy / "models/experts/landing/start_bank.npz").is_file()
+    # the push-off that jumps again went on from the crouch-trained one, from the chain's 3 -> 1 bank
+    crouch = json.loads((copy / "models/experts/pushoff_crouch/meta.json").read_text())
+    final = json.loads((copy / "models/experts/pushoff/meta.json").read_text())
+    assert final["finetune_from_timesteps"] == crouch["timesteps"] < final["timesteps"]
+    assert len(np.load(copy / "models/experts/pushoff/start_bank.npz")["states"]) >= 10
     experts = json.loads((copy / "reports/experts.json").read_text())
     assert set(experts) == {"pushoff", "flight", "landing"}
     for t in ("t31", "t12", "t23"):

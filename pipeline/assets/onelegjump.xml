@@ -85,5 +85,6 @@
     <touch name="foot_touch" site="sole"/>
     <framepos name="top_pos" objtype="site" objname="top"/>
     <subtreeangmom name="angmom" body="torso"/>
+    <subtreelinvel name="comvel" body="torso"/>
   </sensor>
 </mujoco>
