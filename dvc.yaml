@@ -159,6 +159,8 @@ stages:
     params:
       - seed
       - phases
+      - repeat
+      - eval_experts
     metrics:
       - reports/experts.json:
           cache: false

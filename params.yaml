@@ -190,6 +190,12 @@ disturbance:
   base_angle_deg: [1.37, 2.291]
   velocity_mps: [0.46, 0.407]
 
+# The eval_experts stage (reports/experts.json): each expert's bar on three disjoint start sets.
+# Training uses seed, seed + 1 (fine-tune) and seed + 2 (push-off repeat leg); none of these.
+eval_experts:
+  episodes: 100
+  seeds: [1000, 2000, 3000]
+
 # The harvest stage: hard-switching windows of the experts -> data/transitions/{t31,t12,t23}.
 harvest:
   windows_smoke: 10

@@ -362,6 +362,15 @@ class EvaluateConfig:
 
 
 @dataclass(frozen=True)
+class EvalExpertsConfig:
+    """The DVC stage ``eval_experts``: each expert on its phase, ``episodes`` envs on each seed of
+    ``seeds`` (disjoint start sets; none a training seed: seed, seed + 1, seed + 2)."""
+
+    episodes: int
+    seeds: tuple[int, ...]
+
+
+@dataclass(frozen=True)
 class SweepConfig:
     """The disturbance sweep (``reports/sweep.json``): every variant at each Table 2 factor of
     ``scales``, ``episodes`` envs on each seed of ``seeds`` (disjoint from the matrix's)."""
@@ -409,6 +418,7 @@ class Params:
     sweep: SweepConfig
     report: ReportConfig
     repeat: RepeatConfig | None = None
+    eval_experts: EvalExpertsConfig | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:

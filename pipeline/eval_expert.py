@@ -28,22 +28,29 @@ expert's takeoffs; ``init.from_expert_noise: false``), both plus the landing's o
 experts issue's landing bar ("from the touchdown distribution") is judged on ``chain``. Both start
 sets come from the bank file beside the expert (``start_bank.npz``, :mod:`pipeline.banks`), so
 judging an expert needs no upstream policy.
+
+Push-off, twice when its folder has a bank (the repeat leg's, ``repeat``): the top-level figures on
+its crouches, and ``chain`` on the chain's 3 -> 1 hand-overs alone (where the cycle's later jumps
+start), both plus the push-off's own start noise.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from pipeline import state as S
-from pipeline.banks import PREVIOUS_PHASE, load_bank
-from pipeline.config import Params, check_phase
+from pipeline.banks import PREVIOUS_PHASE, bank_path, load_bank
+from pipeline.config import Params, RepeatConfig, check_phase
 from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts import Expert, load_expert
 
+_NO_REPEAT = RepeatConfig(chain_fraction=1.0, timesteps_smoke=0, timesteps_full=0)
 #: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
 NEAR_START_M = 0.10
 
@@ -67,11 +74,47 @@ def evaluate_expert(
     out.update(_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
     if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
         out["chain"] = _figures(phase, expert, params, episodes, seed, bank.chain_states)
+    if phase == "pushoff" and bank_path(model).exists():  # the repeat leg's 3 -> 1 hand-overs
+        only_bank = dataclasses.replace(
+            params, repeat=dataclasses.replace(params.repeat or _NO_REPEAT, chain_fraction=1.0)
+        )
+        out["chain"] = _figures(phase, expert, only_bank, episodes, seed, load_bank(model).states)
+    return out
+
+
+def evaluate_expert_seeds(
+    phase: str, model: str | Path, params: Params, *, episodes: int, seeds: Sequence[int]
+) -> dict[str, Any]:
+    """:func:`evaluate_expert` on each of ``seeds`` (disjoint start sets): the first seed's figures
+    at the top level as before, plus ``seeds``, ``per_seed`` (every seed's figures) and
+    ``success_rate_per_seed`` (and ``chain_success_rate_per_seed`` where there is a chain)."""
+    if not seeds:
+        raise JumpError("no evaluation seeds given")
+    runs = [evaluate_expert(phase, model, params, episodes=episodes, seed=s) for s in seeds]
+    out = {**runs[0], "seeds": list(seeds), "per_seed": runs}
+    out["success_rate_per_seed"] = [r["success_rate"] for r in runs]
+    if "chain" in runs[0]:
+        out["chain_success_rate_per_seed"] = [r["chain"]["success_rate"] for r in runs]
+    if phase == "pushoff":
+        out["apex_within_5pct_rate_per_seed"] = [r["apex_within_5pct_rate"] for r in runs]
+        if "chain" in runs[0]:
+            out["chain_apex_within_5pct_rate_per_seed"] = [r["chain"]["apex_within_5pct_rate"] for r in runs]
     return out
 
 
 def summary(r: dict[str, Any]) -> str:
-    """One line of an :func:`evaluate_expert` result: success, and from the chain's handover."""
+    """One line of an :func:`evaluate_expert` (or ``_seeds``) result: success, and from the chain's
+    handover (per seed where there are several)."""
+    fmt = lambda xs: " / ".join(f"{x:.2f}" for x in xs)  # noqa: E731
+    if "per_seed" in r:
+        line = f"{r['phase']}: success {fmt(r['success_rate_per_seed'])} on seeds {r['seeds']}"
+        if "chain_success_rate_per_seed" in r:
+            line += f", from the chain's handover {fmt(r['chain_success_rate_per_seed'])}"
+        if "apex_within_5pct_rate_per_seed" in r:
+            line += f", apex within 5 % {fmt(r['apex_within_5pct_rate_per_seed'])}"
+        if "chain_apex_within_5pct_rate_per_seed" in r:
+            line += f" (from the 3 -> 1 hand-overs {fmt(r['chain_apex_within_5pct_rate_per_seed'])})"
+        return line
     chain = f", from the chain's handover {r['chain']['success_rate']:.2f}" if "chain" in r else ""
     return f"{r['phase']}: success {r['success_rate']:.2f}{chain}"
 

@@ -109,7 +109,8 @@ class PhaseTask:
         Each is uniform on its range in ``params.phases.<phase>.init`` (noise: symmetric +-).
         """
         if self.bank is not None and self.bank_fraction >= 1.0:
-            return self._from_bank(u, self._lo + u * self._span)
+            q, v, _ = self._from_bank(u, self._lo + u * self._span)
+            return q, v, (np.zeros(len(u)) if self.phase == "pushoff" else None)  # push-off: grounded
         if self.bank is not None and self.bank_fraction > 0.0:
             # u[:, 0] picks the source and, rescaled, the bank row or the squat depth
             f = self.bank_fraction

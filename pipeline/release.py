@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import json
 import shutil
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from pipeline.config import PHASES, Params
 from pipeline.errors import JumpError
-from pipeline.eval_expert import evaluate_expert
+from pipeline.eval_expert import evaluate_expert_seeds
 from pipeline.experts import read_wall_s
 
 FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
@@ -57,20 +58,30 @@ def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
     return r.get("chain", r)["success_rate"] >= 0.95
 
 
+#: released beside the three experts when trained: the crouch-only push-off the flight starts from
+#: (its bank's provenance; the chain's push-off is ``pushoff``, its repeat leg)
+EXTRA = ("pushoff_crouch",)
+
+
 def release_experts(
-    src: Path, dst: Path, params: Params, *, episodes: int = 100, seed: int = 0
+    src: Path, dst: Path, params: Params, *, episodes: int = 100, seeds: Sequence[int] = (0,)
 ) -> dict[str, Any]:
+    """Copy ``src/<phase>`` (and ``src/pushoff_crouch`` when there) into ``dst``, judge each expert
+    on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write ``eval.json`` and the card."""
     for phase in PHASES:
         if not (src / phase / "model.zip").exists():
             raise JumpError(f"no trained expert at {src / phase}")
     dst.mkdir(parents=True, exist_ok=True)
     results: dict[str, Any] = {}
-    for phase in PHASES:
-        (dst / phase).mkdir(exist_ok=True)
+    for name in (*PHASES, *EXTRA):
+        if not (src / name / "model.zip").exists():
+            continue
+        (dst / name).mkdir(exist_ok=True)
         for f in FILES:
-            if (src / phase / f).exists():
-                shutil.copy(src / phase / f, dst / phase / f)
-        results[phase] = evaluate_expert(phase, dst / phase, params, episodes=episodes, seed=seed)
+            if (src / name / f).exists():
+                shutil.copy(src / name / f, dst / name / f)
+    for phase in PHASES:
+        results[phase] = evaluate_expert_seeds(phase, dst / phase, params, episodes=episodes, seeds=seeds)
     (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")
     lines = [
         "# Released phase experts",
@@ -79,7 +90,9 @@ def release_experts(
         "with the observation statistics, `meta.json`, the training `curve.csv`; flight and landing",
         "also `start_bank.npz`, the hand-over states they start from, `pipeline/banks.py`). Load one with",
         "`pipeline.experts.load_expert('models/release/<phase>')`; judge it with",
-        "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 0`.",
+        "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 1000`.",
+        "`pushoff_crouch/` is the push-off trained from crouches alone, which the flight starts from;",
+        "`pushoff/` went on from it, also from the chain's 3 -> 1 hand-overs (its `start_bank.npz`).",
         "",
         "| phase | params hash | timesteps | wall (s) | steps/s |",
         "| --- | --- | --- | --- | --- |",
@@ -93,17 +106,19 @@ def release_experts(
         )
     lines += [
         "",
-        f"## Evaluation ({episodes} episodes, seed {seed}, each on its own phase's start states)",
+        f"## Evaluation ({episodes} episodes on each of seeds {list(seeds)}, each on its own phase's "
+        "start states; disjoint start sets)",
         "",
     ]
     for phase in PHASES:
-        r = results[phase]
-        ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
-        figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
-        if "chain" in r:
-            chain = ", ".join(f"{k} {r['chain'][k]:.4g}" for k in KEYS[phase])
-            figures = f"from the chain's touchdowns: {chain}; from the training starts: {figures}"
-        lines.append(f"- **{phase}** ({ok}: {BARS[phase]}): {figures}")
+        for r in results[phase]["per_seed"]:
+            ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
+            figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
+            if "chain" in r:
+                where = "the 3 -> 1 hand-overs" if phase == "pushoff" else "the chain's touchdowns"
+                chain = ", ".join(f"{k} {r['chain'][k]:.4g}" for k in KEYS[phase])
+                figures = f"from {where}: {chain}; from the training starts: {figures}"
+            lines.append(f"- **{phase}**, seed {r['seed']} ({ok}: {BARS[phase]}): {figures}")
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
     return results
 

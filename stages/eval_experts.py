@@ -1,4 +1,5 @@
-"""DVC stage `eval_experts`: judge each expert on its phase -> reports/experts.json (dvc metrics)."""
+"""DVC stage `eval_experts`: judge each expert on its phase, on the seed sets of params
+``eval_experts`` -> reports/experts.json (dvc metrics)."""
 
 from __future__ import annotations
 
@@ -7,16 +8,20 @@ from pathlib import Path
 
 from pipeline.cli import write_json
 from pipeline.config import PHASES, load_params
-from pipeline.eval_expert import evaluate_expert, summary
+from pipeline.errors import ConfigError
+from pipeline.eval_expert import evaluate_expert_seeds, summary
 
 
 def main(
     models: str = "models/experts", out: str = "reports/experts.json", params_path: str = "params.yaml"
 ) -> None:
     params = load_params(params_path)
+    ev = params.eval_experts
+    if ev is None:
+        raise ConfigError(f"{params_path}: missing key 'eval_experts' (episodes, seeds)")
     res = {}
     for phase in PHASES:
-        r = evaluate_expert(phase, Path(models) / phase, params, episodes=100, seed=params.seed)
+        r = evaluate_expert_seeds(phase, Path(models) / phase, params, episodes=ev.episodes, seeds=ev.seeds)
         res[phase] = r
         print(summary(r), flush=True)
     write_json(Path(out), res)

@@ -26,6 +26,7 @@ SMOKE = {
     "train": {"warm_start": "models/release"},
     "bench": {"env_steps": 20, "raw_steps": 2000, "dummyvec_steps": 10},
     "corrector": {"search": {"starts_smoke": 4, "grid": [-0.6, 0.6]}},
+    "eval_experts": {"episodes": 10, "seeds": [1000, 2000]},
     "evaluate": {"episodes": 4, "seeds": [1], "max_time": 1.6},  # a cycle takes ~1.4 s
     "sweep": {"scales": [0.0, 1.0], "seeds": [4], "episodes": 4, "variants": ["hard", "rl"]},
     "report": {
@@ -134,6 +135,9 @@ def test_stage_outputs(repro):
     assert len(np.load(copy / "models/experts/pushoff/start_bank.npz")["states"]) >= 10
     experts = json.loads((copy / "reports/experts.json").read_text())
     assert set(experts) == {"pushoff", "flight", "landing"}
+    for r in experts.values():  # each bar on every seed set of params eval_experts
+        assert r["seeds"] == [1000, 2000] and len(r["success_rate_per_seed"]) == 2
+    assert len(experts["pushoff"]["chain_apex_within_5pct_rate_per_seed"]) == 2  # from 3 -> 1 hand-overs
     for t in ("t31", "t12", "t23"):
         info = json.loads((copy / "data/transitions" / t / "meta/info.json").read_text())
         assert info["total_episodes"] > 0

@@ -1,4 +1,4 @@
-"""``jump train-expert|eval-expert|release-experts``: the phase experts."""
+"""``jump train-expert|train-pushoff-repeat|eval-expert|release-experts``: the phase experts."""
 
 from __future__ import annotations
 
@@ -79,6 +79,44 @@ def train_expert_cmd(
     )
 
 
+@app.command("train-pushoff-repeat")
+@user_errors
+def train_pushoff_repeat_cmd(
+    crouch: Path = typer.Option(
+        Path("models/experts/pushoff_crouch"), help="The crouch-trained push-off expert to go on from."
+    ),
+    flight: Path = typer.Option(Path("models/experts/flight"), help="Flight expert of the chain."),
+    landing: Path = typer.Option(Path("models/experts/landing"), help="Landing expert of the chain."),
+    out: Path = typer.Option(Path("models/experts/pushoff"), help="Expert folder to write."),
+    timesteps: int = typer.Option(0, help="Steps of the repeat leg (0: params repeat.timesteps_<profile>)."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    seed: int | None = typer.Option(None, help="Seed (default: params seed; the env uses seed + 2)."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint if it exists."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """The push-off that jumps again: go on from CROUCH with starts mixed from its crouches and the
+    chain's 3 -> 1 hand-overs (params ``repeat``); writes OUT and OUT/start_bank.npz."""
+    from pipeline.config import load_params
+    from pipeline.experts import train_pushoff_repeat
+
+    p = load_params(params)
+    if timesteps < 0:
+        raise JumpError("--timesteps must be >= 0")
+    steps = timesteps or p.repeat_budget(profile)
+    with console.status(f"push-off repeat leg: {steps:,} steps (bank, then PPO)"):
+        meta = train_pushoff_repeat(
+            p,
+            out,
+            crouch=crouch,
+            flight=flight,
+            landing=landing,
+            timesteps=steps,
+            seed=p.seed if seed is None else seed,
+            resume=resume,
+        )
+    console.print(f"pushoff (repeat): {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s -> {out}")
+
+
 @app.command("eval-expert")
 @user_errors
 def eval_expert_cmd(
@@ -117,8 +155,10 @@ def eval_expert_cmd(
 def release_experts_cmd(
     src: Path = typer.Option(Path("models/experts"), help="Trained experts (one folder per phase)."),
     dst: Path = typer.Option(Path("models/release"), help="Release folder (tracked in git)."),
-    episodes: int = typer.Option(100, help="Evaluation episodes per phase."),
-    seed: int = typer.Option(0, help="Evaluation seed."),
+    episodes: int = typer.Option(0, help="Evaluation episodes per phase and seed (0: params eval_experts)."),
+    seed: list[int] = typer.Option(
+        [], help="Evaluation seed, repeatable (default: params eval_experts.seeds)."
+    ),
     params: Path = PARAMS_OPT,
 ) -> None:
     """Copy the trained experts into the release folder with a model card and eval figures."""
@@ -126,7 +166,11 @@ def release_experts_cmd(
     from pipeline.eval_expert import summary
     from pipeline.release import release_experts
 
-    res = release_experts(src, dst, load_params(params), episodes=episodes, seed=seed)
+    p = load_params(params)
+    ev = p.eval_experts
+    seeds = seed or (list(ev.seeds) if ev else [1000])
+    n = episodes or (ev.episodes if ev else 100)
+    res = release_experts(src, dst, p, episodes=n, seeds=seeds)
     for r in res.values():
         console.print(summary(r))
     console.print(f"wrote {dst}/MODEL_CARD.md")
