@@ -21,7 +21,7 @@ phases:
   pushoff:
     max_steps: 100          # 1.0 s
     targets:
-      top_height: 2.5       # P_dh, scored on the ballistic apex h + max(vz_CoM,0)^2 / 2g (extension)
+      top_height: 2.5       # P_dh, scored on the ballistic apex h + max(vz_base,0)^2 / 2g (extension)
       body_length: 1.80     # R_dh, |top - foot| fully extended
       foot_height: 0.0      # F_dh
       joint_angles: [0.0, 0.0, 0.0, 0.0, 0.0, -0.3]

@@ -7,7 +7,8 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
 * ``r_h = exp(-w_h (|P_dh - P_h|^2 + |R_dh - R_h|^2 + |F_dh - F_h|^2))`` -- top height, body length
   (|top - foot|) and foot height against the phase targets. Extensions: with
   ``ballistic_height`` the top height is scored on the ballistic apex ``h + max(vz, 0)^2 / 2g``
-  with vz the CoM's (MuJoCo ``subtreelinvel``)
+  with the base's vz (it promises ~0.1 m more than the flight gives; the evaluation's apex uses the
+  CoM's vz, :func:`ballistic_apex`)
   (rewards takeoff speed towards the target apex); a target set to ``null`` drops its component;
 * ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 + k_rp (roll^2 + pitch^2)))`` -- posture; roll and
   pitch join with weight ``k_rp = posture_roll_pitch`` (extension; the paper's text: keep the upper
@@ -84,8 +85,9 @@ def reward_terms(
     v2 = np.einsum("ij,ij->i", v, v)
     h_err = np.zeros(state.shape[0])
     if tg.top_height is not None:
-        com_vz = None if kin.com_vel is None else kin.com_vel[:, 2]
-        h = ballistic_apex(state, com_vz) if cfg.ballistic_height else state[:, S.H]
+        # the base's vz (not the CoM's): scored on the CoM's, the push-off learned to fling its
+        # leg at takeoff (|L| 16 kg m^2/s, flights 0.44 upright), docs/experiments.md
+        h = ballistic_apex(state) if cfg.ballistic_height else state[:, S.H]
         h_err += (tg.top_height - h) ** 2
     if tg.body_length is not None:
         d = kin.top - kin.foot

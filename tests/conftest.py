@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 RELEASE = ROOT / "models" / "release"
 #: flight and landing start where the previous expert hands over; params.yaml points at the
 #: pipeline's own experts (DVC outputs, absent on a fresh clone), the tests at the released ones
-CHAIN = {"flight": RELEASE / "pushoff", "landing": RELEASE / "flight"}
+CHAIN = {"flight": RELEASE / "pushoff_crouch", "landing": RELEASE / "flight"}
 
 
 def release_chained(params):

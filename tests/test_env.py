@@ -312,6 +312,17 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
     assert released.meta["source_phase"] == PREVIOUS_PHASE[phase]
 
 
+def test_released_pushoff_bank_is_what_the_released_chain_hands_over(params):
+    """Provenance of the push-off's bank: the released chain (crouch-trained push-off, flight,
+    landing) run again hands over 3 -> 1 in exactly the released states."""
+    from pipeline.banks import load_bank, make_chain_bank
+
+    made = make_chain_bank(params, RELEASE / "pushoff_crouch", RELEASE / "flight", RELEASE / "landing")
+    released = load_bank(RELEASE / "pushoff")
+    np.testing.assert_array_equal(made.states, released.states)
+    assert released.meta["source_phase"] == "landing"
+
+
 def test_missing_bank_is_one_clear_error(params, tmp_path):
     with pytest.raises(JumpError, match="no start bank"):
         BatchedJumpEnv("flight", num_envs=2, params=params, start_bank=tmp_path)
