@@ -334,6 +334,7 @@ stages:
       - pipeline/evaluate.py
       - reports/metrics.json
       - reports/sweep.json
+      - reports/experts.json
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing

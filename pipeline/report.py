@@ -332,6 +332,34 @@ def cycles_table(metrics: dict[str, Any], condition: str) -> str:
     return "\n".join(lines)
 
 
+def experts_table(experts: dict[str, Any]) -> str:
+    """Each expert's bar on every seed set of an eval-experts result (``reports/experts.json``, the
+    release's ``eval.json``): one column per seed."""
+    from pipeline.release import BARS
+
+    runs = {ph: r.get("per_seed", [r]) for ph, r in experts.items()}
+    lines = _md_table(["expert", "bar", *(f"seed {r['seed']}" for r in runs["pushoff"])])
+
+    def row(name: str, bar: str, ph: str, fn: Callable[[dict[str, Any]], str]) -> None:
+        lines.append(f"| {name} | {bar} | " + " | ".join(fn(r) for r in runs[ph]) + " |")
+
+    def pushoff(r: dict[str, Any]) -> str:
+        apex = f"apex {r['apex_m_mean']:.3f} m, {r['apex_within_5pct_rate']:.2f} within 5 %"
+        return f"{r['success_rate']:.2f}; {apex}"
+
+    row("push-off, from crouches", BARS["pushoff"], "pushoff", pushoff)
+    if all("chain" in r for r in runs["pushoff"]):
+        row(
+            "push-off, from the 3 → 1 hand-overs",
+            "(where the later jumps start)",
+            "pushoff",
+            lambda r: pushoff(r["chain"]),
+        )
+    row("flight", BARS["flight"], "flight", lambda r: f"{r['success_rate']:.2f}")
+    row("landing", BARS["landing"], "landing", lambda r: f"{r.get('chain', r)['success_rate']:.2f}")
+    return "\n".join(lines)
+
+
 def _scatter(c: dict[str, Any]) -> float:
     """Landing scatter against the start: the std of x and y combined, m."""
     return float(np.hypot(c["landing_vs_start_x_m_std"], c["landing_vs_start_y_m_std"]))
@@ -424,15 +452,19 @@ def build_report(
     sweep_path: Path | None,
     out: Path,
     params: Params,
+    experts_path: Path | None = None,
     render: bool = True,
     progress: Callable[[str], None] = lambda s: None,
 ) -> Path:
-    """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path."""
+    """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path.
+    ``experts_path``: the experts' figures on their seed sets (``reports/experts.json``), if any."""
     metrics = read_json(metrics_path, "evaluation matrix")
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
         raise JumpError(f"{metrics_path}: not an evaluation matrix (expected hard, ... x nominal, disturbed)")
     sweep = read_json(sweep_path, "sweep") if sweep_path is not None and sweep_path.exists() else None
+    has_experts = experts_path is not None and experts_path.exists()
+    experts = read_json(experts_path, "expert evaluation") if has_experts else None
     fig_dir = out / FIGURES
     fig_dir.mkdir(parents=True, exist_ok=True)
     dt = params.env.control_dt
@@ -513,9 +545,22 @@ def build_report(
         landing_table(metrics),
         "",
     ]
+    if experts:
+        md += [
+            "## The experts, each on its own phase",
+            "",
+            "Each expert on its phase's start states, on disjoint start sets (seeds of "
+            "`params.yaml: eval_experts`; none a training seed), 100 episodes each unless said "
+            "(`jump eval-expert`). The apex is the top's, were the CoM to fly ballistically.",
+            "",
+            experts_table(experts),
+            "",
+        ]
     if cyc:
         md += [
             f"## Repeated jumps ({cyc})",
+            "",
+            "Target (issue 13, hard switching): success ≥ 0.90, every cycle's apex within ±5 % of 2.5 m.",
             "",
             cycles_table(metrics, cyc),
             "",

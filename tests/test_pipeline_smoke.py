@@ -177,7 +177,13 @@ def test_report(repro):
 
     copy, _ = repro
     md = (copy / "reports/report.md").read_text()
-    for section in ("Beside the paper", "Posture discontinuity", "Landing point", "Disturbance sweep"):
+    for section in (
+        "Beside the paper",
+        "The experts, each on its own phase",
+        "Posture discontinuity",
+        "Landing point",
+        "Disturbance sweep",
+    ):
         assert f"## {section}" in md
     figs = copy / "reports/figures"
     import matplotlib.image as mpimg

@@ -140,6 +140,7 @@ def report_cmd(
         correctors={v: cdir / v for v in ("bc", "rl") if (cdir / v).exists()},
         metrics_path=metrics or controller / "corrector" / "eval.json",
         sweep_path=sweep or controller / "corrector" / "sweep.json",
+        experts_path=controller / "eval.json",
         out=out,
         params=load_params(params),
         render=render,
