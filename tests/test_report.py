@@ -13,6 +13,7 @@ from pipeline.report import (
     FIGURE_NAMES,
     README_BEGIN,
     README_END,
+    experts_table,
     readme_results,
     results_table,
     update_readme,
@@ -71,6 +72,31 @@ def test_quick_report_from_the_release(quick):
     frames = iio.imread(quick / "figures/jump.mp4", index=None)
     assert frames.shape[0] >= 20 and frames.shape[2] >= 2 * 96  # >= 0.4 s at 50 fps, two tiles
     assert not is_blank(frames[0])
+    # the released experts' bars, one column per seed set of their eval.json
+    experts = json.loads((RELEASE / "eval.json").read_text())
+    assert experts_table(experts) in md
+    for s in experts["pushoff"]["seeds"]:
+        assert f"seed {s}" in md
+
+
+def test_experts_table_has_one_column_per_seed_set():
+    def run(seed, x):
+        return {"seed": seed, "success_rate": x, "apex_m_mean": 2.4, "apex_within_5pct_rate": x}
+
+    def phase(chain):
+        runs = [run(s, 0.5 + i / 10) for i, s in enumerate((1000, 2000, 3000))]
+        for r in runs if chain else []:
+            r["chain"] = {**r, "success_rate": 0.11}
+        return {**runs[0], "seeds": [1000, 2000, 3000], "per_seed": runs}
+
+    table = experts_table({"pushoff": phase(True), "flight": phase(False), "landing": phase(True)})
+    rows = table.splitlines()
+    assert rows[0].endswith("| seed 1000 | seed 2000 | seed 3000 |")
+    assert "from the 3 → 1 hand-overs" in table
+    flight = next(r for r in rows if r.startswith("| flight"))
+    assert flight.endswith("| 0.50 | 0.60 | 0.70 |")
+    landing = next(r for r in rows if r.startswith("| landing"))
+    assert landing.endswith("| 0.11 | 0.11 | 0.11 |")  # judged on the chain's touchdowns
 
 
 def test_report_refuses_a_missing_matrix(tmp_path):
