@@ -11,7 +11,7 @@ import pipeline  # noqa: F401  (registers OneLegJump-v0)
 from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
-from tests.conftest import RELEASE
+from tests.conftest import CHAIN, RELEASE
 
 PHASES = ["pushoff", "flight", "landing"]
 
@@ -304,7 +304,7 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
     """Provenance: running the released upstream expert again makes the released bank, bit for bit."""
     from pipeline.banks import PREVIOUS_PHASE, load_bank, make_bank
 
-    made = make_bank(phase, params, RELEASE / PREVIOUS_PHASE[phase])
+    made = make_bank(phase, params, CHAIN[phase])  # flight: from the crouch-trained push-off
     released = load_bank(RELEASE / phase)
     np.testing.assert_array_equal(made.states, released.states)
     if phase == "landing":
