@@ -341,6 +341,7 @@ def experts_table(experts: dict[str, Any]) -> str:
     lines = _md_table(["expert", "bar", *(f"seed {r['seed']}" for r in runs["pushoff"])])
 
     def row(name: str, bar: str, ph: str, fn: Callable[[dict[str, Any]], str]) -> None:
+        bar = bar.replace("|", "\\|")  # |roll| inside a markdown table cell
         lines.append(f"| {name} | {bar} | " + " | ".join(fn(r) for r in runs[ph]) + " |")
 
     def pushoff(r: dict[str, Any]) -> str:
