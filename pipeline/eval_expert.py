@@ -50,7 +50,6 @@ from pipeline.env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts import Expert, load_expert
 
-_NO_REPEAT = RepeatConfig(chain_fraction=1.0, timesteps_smoke=0, timesteps_full=0)
 #: landing starts with the CoM this close to the foot (horizontally, m) count as "near"
 NEAR_START_M = 0.10
 
@@ -75,9 +74,7 @@ def evaluate_expert(
     if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
         out["chain"] = _figures(phase, expert, params, episodes, seed, bank.chain_states)
     if phase == "pushoff" and bank_path(model).exists():  # the repeat leg's 3 -> 1 hand-overs
-        only_bank = dataclasses.replace(
-            params, repeat=dataclasses.replace(params.repeat or _NO_REPEAT, chain_fraction=1.0)
-        )
+        only_bank = dataclasses.replace(params, repeat=RepeatConfig(1.0, 0, 0))  # every start a hand-over
         out["chain"] = _figures(phase, expert, only_bank, episodes, seed, load_bank(model).states)
     return out
 

@@ -284,13 +284,14 @@ def make_ppo(venv: Any, ppo: PPOConfig, seed: int) -> PPO:
     )
 
 
-def stale_checkpoint(out_dir: Path, params: Params, phase: str) -> bool:
+def stale_checkpoint(out_dir: Path, params: Params, phase: str, *, repeat: bool = False) -> bool:
     """True when ``out_dir/checkpoint`` exists but was made with other params (for an expert with a
-    fine-tune: other than those of its fine-tune leg)."""
+    fine-tune: other than those of its fine-tune leg; ``repeat``: of the push-off's repeat leg)."""
     meta = out_dir / "checkpoint" / "meta.json"
     if not meta.exists():
         return False
-    return json.loads(meta.read_text()).get("params_hash") != params_hash(params.finetune_leg(phase), phase)
+    want = params_hash(params.finetune_leg(phase), phase, repeat=repeat)
+    return json.loads(meta.read_text()).get("params_hash") != want
 
 
 def _complete(out_dir: Path, params: Params, phase: str, total_timesteps: int) -> bool:

@@ -108,25 +108,24 @@ class PhaseTask:
         velocity noise (3); vz; base angular velocity (3); joint velocities (6); foot clearance.
         Each is uniform on its range in ``params.phases.<phase>.init`` (noise: symmetric +-).
         """
-        if self.bank is not None and self.bank_fraction >= 1.0:
-            q, v, _ = self._from_bank(u, self._lo + u * self._span)
-            return q, v, (np.zeros(len(u)) if self.phase == "pushoff" else None)  # push-off: grounded
-        if self.bank is not None and self.bank_fraction > 0.0:
-            # u[:, 0] picks the source and, rescaled, the bank row or the squat depth
-            f = self.bank_fraction
-            use = u[:, 0] < f
-            u = u.copy()
-            u[:, 0] = np.where(use, u[:, 0] / f, (u[:, 0] - f) / (1.0 - f))
-            x = self._lo + u * self._span
-            q_c, v_c, c_c = self._crouch(x)
-            q_b, v_b, _ = self._from_bank(u, x)
-            c_b = np.zeros(len(u))  # grounded: a 3 -> 1 hand-over stands on its foot
-            return (
-                np.where(use[:, None], q_b, q_c),
-                np.where(use[:, None], v_b, v_c),
-                np.where(use, c_b, c_c),
-            )
-        return self._crouch(self._lo + u * self._span)
+        f = self.bank_fraction
+        if self.bank is None or f <= 0.0:
+            return self._crouch(self._lo + u * self._span)
+        if self.phase != "pushoff":  # hand-overs in the air: exact, no grounding
+            return self._from_bank(u, self._lo + u * self._span)
+        # push-off: u[:, 0] picks the source and, rescaled, the bank row or the squat depth
+        use = u[:, 0] < f
+        u = u.copy()
+        u[:, 0] = np.where(use, u[:, 0] / f, (u[:, 0] - f) / max(1.0 - f, 1e-12))
+        x = self._lo + u * self._span
+        q_c, v_c, c_c = self._crouch(x)
+        q_b, v_b, _ = self._from_bank(u, x)
+        grounded = np.zeros(len(u))  # a 3 -> 1 hand-over stands on its foot
+        return (
+            np.where(use[:, None], q_b, q_c),
+            np.where(use[:, None], v_b, v_c),
+            np.where(use, grounded, c_c),
+        )
 
     def _crouch(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The phase's own start (squat pose + offsets + noise) from the scaled draws x (n, 24)."""

@@ -7,12 +7,11 @@ start_bank.npz), curve -> reports/curves/pushoff.csv (the crouch legs' rows, the
 
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.experts import params_hash, train_pushoff_repeat
+from pipeline.experts import stale_checkpoint, train_pushoff_repeat
 from stages.train_expert import copy_curve, progress_printer
 
 EXPERTS = Path("models/experts")
@@ -21,9 +20,7 @@ EXPERTS = Path("models/experts")
 def main(params_path: str = "params.yaml") -> None:
     params = load_params(params_path)
     out = EXPERTS / "pushoff"
-    meta = out / "checkpoint" / "meta.json"
-    want = params_hash(params.finetune_leg("pushoff"), "pushoff", repeat=True)
-    if meta.exists() and json.loads(meta.read_text()).get("params_hash") != want:
+    if stale_checkpoint(out, params, "pushoff", repeat=True):
         shutil.rmtree(out / "checkpoint")  # made with other params: start the leg again
     m = train_pushoff_repeat(
         params,
