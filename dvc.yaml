@@ -20,10 +20,17 @@ stages:
       - pipeline/env.py
       - pipeline/sim.py
       - pipeline/experts.py
+      - pipeline/corrector_env.py
+      - pipeline/corrector_train.py
+      - pipeline/corrector.py
+      - pipeline/composed.py
+      - models/release
     params:
       - env
       - train.ppo
-      - phases.pushoff
+      - phases
+      - corrector.net
+      - corrector.rl
     metrics:
       - reports/bench_ppo.json:
           cache: false

@@ -154,6 +154,7 @@ train:
     log_std_init: -1.0
     norm_obs: true
     norm_reward: true
+    update_threads: 2       # torch threads in the gradient update (collection runs on 1): 1.3x updates
   checkpoint_every: 10      # updates between checkpoints (resume point)
   warm_start: null          # or a folder with pushoff/ flight/ landing/ (models/release): go on from those
   timesteps:
@@ -249,6 +250,7 @@ corrector:
       vf_coef: 0.5
       max_grad_norm: 0.5
       norm_reward: true
+      update_threads: 2     # torch threads in the gradient update (collection runs on 1)
 
 # The evaluation matrix (jump evaluate, DVC stage evaluate): every variant on the same starts.
 # Seeds: none is a training seed (harvest/BC: seed 0; RL: corrector.rl.seed).

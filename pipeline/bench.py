@@ -209,6 +209,55 @@ def run_env_bench(
     }
 
 
+class _RolloutClock:
+    """SB3 callback: wall time spent collecting rollouts (the rest of ``learn`` is the update)."""
+
+    def __new__(cls):  # built lazily: SB3 is imported only by the PPO benchmarks
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        class Clock(BaseCallback):
+            def __init__(self) -> None:
+                super().__init__()
+                self.rollout_s = 0.0
+                self._t = 0.0
+
+            def _on_rollout_start(self) -> None:
+                self._t = time.perf_counter()
+
+            def _on_rollout_end(self) -> None:
+                self.rollout_s += time.perf_counter() - self._t
+
+            def _on_step(self) -> bool:
+                return True
+
+        return Clock()
+
+
+def _learn_timed(model, steps: int, update_threads: int, validate: bool) -> tuple[float, float]:
+    """``model.learn(steps)`` with the given update threads and torch argument validation; returns
+    (env steps/s, share of the wall time in updates). Leaves torch as :func:`configure_torch` sets it."""
+    import torch
+
+    from pipeline.experts import UpdateThreads, configure_torch
+
+    configure_torch()
+    torch.distributions.Distribution.set_default_validate_args(validate)
+    clock = _RolloutClock()
+    try:
+        wall = _timed(lambda: model.learn(steps, callback=[clock, UpdateThreads(update_threads)]))
+    finally:
+        configure_torch()
+    return steps / wall, 1.0 - clock.rollout_s / wall
+
+
+def _env_alone(venv, steps: int, seed: int) -> float:
+    """Steps/s of a (wrapped) VecEnv stepped with seeded random actions, no learner."""
+    venv.reset()
+    acts = np.random.default_rng(seed).uniform(-ACTION_SCALE, ACTION_SCALE, (steps, *venv.action_space.shape))
+    batch = np.repeat(acts[:, None], venv.num_envs, axis=1).astype(np.float32)
+    return steps * venv.num_envs / _timed(lambda: [venv.step(batch[k]) for k in range(steps)])
+
+
 def ppo_throughput(
     params: Params,
     *,
@@ -218,70 +267,156 @@ def ppo_throughput(
     batch_size: int | None = None,
     n_epochs: int | None = None,
     net_arch: tuple[int, ...] | None = None,
+    update_threads: int | None = None,
+    validate: bool = False,
 ) -> dict:
     """End-to-end SB3 PPO env steps/s on the batched env (rollouts + gradient updates), and the
-    share of wall time spent in updates. Overrides give the reference configuration."""
+    share of wall time spent in updates. Overrides give the reference configurations; ``validate``
+    turns torch.distributions' argument checks back on (SB3's default)."""
     import dataclasses
 
-    import torch
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    torch.set_num_threads(1)
     ppo = params.train.ppo
-    over = {}
+    over: dict = {}
     if batch_size:
         over["batch_size"] = batch_size
     if n_epochs:
         over["n_epochs"] = n_epochs
     if net_arch:
         over["net_arch"] = net_arch
+    if update_threads:
+        over["update_threads"] = update_threads
     ppo = dataclasses.replace(ppo, **over)
     p = dataclasses.replace(params, train=dataclasses.replace(params.train, ppo=ppo))
-    from pipeline.experts import make_ppo, make_train_env
+    from pipeline.experts import configure_torch, make_ppo, make_train_env
 
+    configure_torch()
     venv = make_train_env(p, phase, seed)
-
-    class Split(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.rollout_s = 0.0
-            self._t = 0.0
-
-        def _on_rollout_start(self) -> None:
-            self._t = time.perf_counter()
-
-        def _on_rollout_end(self) -> None:
-            self.rollout_s += time.perf_counter() - self._t
-
-        def _on_step(self) -> bool:
-            return True
-
     model = make_ppo(venv, ppo, seed)
-    cb = Split()
     steps = updates * ppo.n_steps * venv.num_envs
-    wall = _timed(lambda: model.learn(steps, callback=cb))
+    sps, share = _learn_timed(model, steps, ppo.update_threads, validate)
     return {
-        "env_steps_per_s": steps / wall,
-        "update_time_share": 1.0 - cb.rollout_s / wall,
+        "env_steps_per_s": sps,
+        "update_time_share": share,
         "batch_size": ppo.batch_size,
         "n_epochs": ppo.n_epochs,
         "net_arch": list(ppo.net_arch),
+        "update_threads": ppo.update_threads,
         "timesteps": steps,
+        "env_alone_steps_per_s": _env_alone(venv, ppo.n_steps * updates, seed),
     }
 
 
-def run_ppo_bench(params: Params, *, phase: str = "pushoff", updates: int = 4, seed: int = 0) -> dict:
-    """PPO with the project's settings vs SB3's default minibatch 64 / 10 epochs, same run."""
-    ours = ppo_throughput(params, phase=phase, updates=updates, seed=seed)
-    ref = ppo_throughput(
-        params, phase=phase, updates=max(1, updates // 2), seed=seed, batch_size=64, n_epochs=10
-    )
-    return {
+def corrector_throughput(
+    params: Params,
+    controller: str,
+    *,
+    updates: int = 2,
+    seed: int = 0,
+    update_threads: int | None = None,
+    validate: bool = False,
+) -> dict:
+    """The corrector's RL env (frozen experts of ``controller``, Table 2 starts, wrapped as
+    ``train_rl`` wraps it) alone with random actions, and SB3 PPO on it with the corrector network."""
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from pipeline.corrector_env import CorrectorEnv
+    from pipeline.corrector_train import make_corrector_ppo
+    from pipeline.experts import configure_torch
+    from pipeline.harvest import load_experts
+
+    configure_torch()
+    rl = params.corrector.rl
+    env = CorrectorEnv(load_experts(controller), params, num_envs=rl.num_envs, seed=seed,
+                       disturb="table2", disturb_scale=tuple(rl.disturb_scale))  # fmt: skip
+    venv = VecMonitor(env)
+    if rl.ppo.norm_reward:
+        venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=rl.ppo.gamma)
+    env_sps = _env_alone(venv, rl.ppo.n_steps * updates, seed)
+    model = make_corrector_ppo(venv, params, seed)
+    threads = update_threads or rl.ppo.update_threads
+    sps, share = _learn_timed(model, updates * rl.ppo.n_steps * rl.num_envs, threads, validate)
+    return {"env_alone_steps_per_s": env_sps, "env_steps_per_s": sps, "update_time_share": share,
+            "update_threads": threads}  # fmt: skip
+
+
+def run_ppo_bench(
+    params: Params,
+    *,
+    phase: str = "pushoff",
+    updates: int = 4,
+    seed: int = 0,
+    controller: str | None = "models/release",
+    progress: Callable[[str], None] | None = None,
+) -> dict:
+    """PPO with the project's settings against, in the same run: the env alone (the same wrapped
+    env, random actions), the settings before the throughput work (1 update thread, torch's
+    argument checks on: ``previous``), and SB3's default minibatch 64 / 10 epochs. With a
+    ``controller`` (experts folder), the same for the corrector's RL env. The best of two
+    alternating repeats of ours and ``previous`` is kept: the machine's noise hits both alike."""
+    say = progress or (lambda _msg: None)
+    ours, prev = [], []
+    for _ in range(2):
+        say("PPO, the project's settings")
+        ours.append(ppo_throughput(params, phase=phase, updates=updates, seed=seed))
+        say("PPO, the previous settings (1 update thread, argument checks)")
+        prev.append(ppo_throughput(params, phase=phase, updates=updates, seed=seed, update_threads=1,
+                                   validate=True))  # fmt: skip
+    best = max(ours, key=lambda r: r["env_steps_per_s"])
+    before = max(prev, key=lambda r: r["env_steps_per_s"])
+    env_sps = max(r["env_alone_steps_per_s"] for r in ours + prev)
+    say("PPO, SB3's default minibatch 64 / 10 epochs")
+    ref = ppo_throughput(params, phase=phase, updates=max(1, updates // 2), seed=seed, batch_size=64,
+                         n_epochs=10, update_threads=1, validate=True)  # fmt: skip
+    out = {
         "phase": phase,
-        "ppo_env_steps_per_s": ours["env_steps_per_s"],
-        "ppo_update_time_share": ours["update_time_share"],
-        "ppo_settings": {k: ours[k] for k in ("batch_size", "n_epochs", "net_arch")},
+        "ppo_env_steps_per_s": best["env_steps_per_s"],
+        "ppo_update_time_share": best["update_time_share"],
+        "ppo_settings": {k: best[k] for k in ("batch_size", "n_epochs", "net_arch", "update_threads")},
+        "env_alone_steps_per_s": env_sps,
+        "ratio_ppo_vs_env": best["env_steps_per_s"] / env_sps,
+        "previous_env_steps_per_s": before["env_steps_per_s"],
+        "previous_update_time_share": before["update_time_share"],
+        "ratio_vs_previous": best["env_steps_per_s"] / before["env_steps_per_s"],
         "sb3_default_minibatch_env_steps_per_s": ref["env_steps_per_s"],
         "sb3_default_minibatch_update_time_share": ref["update_time_share"],
-        "ratio_vs_sb3_default_minibatch": ours["env_steps_per_s"] / ref["env_steps_per_s"],
+        "ratio_vs_sb3_default_minibatch": best["env_steps_per_s"] / ref["env_steps_per_s"],
     }
+    if controller:
+        c_ours, c_prev = [], []
+        for _ in range(2):
+            say("corrector RL, the project's settings")
+            c_ours.append(corrector_throughput(params, controller, seed=seed))
+            say("corrector RL, the previous settings")
+            c_prev.append(
+                corrector_throughput(params, controller, seed=seed, update_threads=1, validate=True)
+            )
+        cb = max(c_ours, key=lambda r: r["env_steps_per_s"])
+        cp = max(c_prev, key=lambda r: r["env_steps_per_s"])
+        c_env = max(r["env_alone_steps_per_s"] for r in c_ours + c_prev)
+        out.update(
+            corrector_env_alone_steps_per_s=c_env,
+            corrector_ppo_env_steps_per_s=cb["env_steps_per_s"],
+            corrector_ppo_update_time_share=cb["update_time_share"],
+            corrector_ratio_ppo_vs_env=cb["env_steps_per_s"] / c_env,
+            corrector_previous_env_steps_per_s=cp["env_steps_per_s"],
+            corrector_ratio_vs_previous=cb["env_steps_per_s"] / cp["env_steps_per_s"],
+        )
+    return out
+
+
+def ppo_summary(res: dict) -> str:
+    """The PPO benchmark's figures in a few lines (also printed by the DVC stage)."""
+    lines = [
+        f"PPO {res['ppo_env_steps_per_s']:,.0f} env steps/s (updates {res['ppo_update_time_share']:.0%} of "
+        f"the wall) = {res['ratio_ppo_vs_env']:.2f} of the env alone ({res['env_alone_steps_per_s']:,.0f}); "
+        f"{res['ratio_vs_previous']:.2f}x the previous settings, "
+        f"{res['ratio_vs_sb3_default_minibatch']:.1f}x SB3's default minibatch 64"
+    ]
+    if "corrector_ppo_env_steps_per_s" in res:
+        lines.append(
+            f"corrector RL {res['corrector_ppo_env_steps_per_s']:,.0f} env steps/s (updates "
+            f"{res['corrector_ppo_update_time_share']:.0%}) = {res['corrector_ratio_ppo_vs_env']:.2f} of its "
+            f"env alone ({res['corrector_env_alone_steps_per_s']:,.0f}); "
+            f"{res['corrector_ratio_vs_previous']:.2f}x the previous settings"
+        )
+    return "\n".join(lines)

@@ -190,9 +190,15 @@ class PPOCore:
     ent_coef: float
     vf_coef: float
     max_grad_norm: float
+    #: torch threads during the gradient update (collection always runs on 1: its 100-row
+    #: inferences sit between MuJoCo's batch steps, whose 2 threads a second torch thread contends).
+    #: Not an SB3 argument; a different count sums in another order, so it is part of the run.
+    update_threads: int = field(default=1, kw_only=True)
 
     def sb3_kwargs(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(PPOCore)}
+        return {
+            f.name: getattr(self, f.name) for f in dataclasses.fields(PPOCore) if f.name != "update_threads"
+        }
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,14 @@ from pipeline.config import Params
 from pipeline.corrector import action_mean, corrector_obs, policy_kwargs
 from pipeline.corrector_env import CorrectorEnv
 from pipeline.errors import JumpError
-from pipeline.experts import TIMING_FILE, atomic_dir_write, save_model, write_into
+from pipeline.experts import (
+    TIMING_FILE,
+    UpdateThreads,
+    atomic_dir_write,
+    configure_torch,
+    save_model,
+    write_into,
+)
 from pipeline.transitions import TRANSITIONS
 
 BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
@@ -329,7 +336,7 @@ def train_rl(
     bc_dir, out_dir = Path(bc_dir), Path(out_dir)
     if not (bc_dir / "model.zip").exists():
         raise JumpError(f"no BC corrector at {bc_dir} (run `jump train-corrector bc` first)")
-    torch.set_num_threads(1)
+    configure_torch()
     rl = params.corrector.rl
     env = CorrectorEnv(
         experts,
@@ -370,7 +377,11 @@ def train_rl(
     cb = RLCurveLogger(out_dir=out_dir, rows=rows, wall_offset=wall_offset, every=rl.checkpoint_every,
                        meta=meta, progress=progress)  # fmt: skip
     if total_timesteps > done:
-        model.learn(total_timesteps - done, callback=cb, reset_num_timesteps=done == 0)
+        model.learn(
+            total_timesteps - done,
+            callback=[cb, UpdateThreads(rl.ppo.update_threads)],
+            reset_num_timesteps=done == 0,
+        )
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
     write_into(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))

@@ -79,7 +79,10 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
     for k, neutral in _HASH_OPTIONAL_PHASE.items():
         if ph.get(k) == neutral:
             del ph[k]
-    spec = {"env": asdict(params.env), "phase": ph, "ppo": asdict(params.train.ppo)}
+    ppo = asdict(params.train.ppo)
+    if ppo.get("update_threads") == 1:  # the default: hashes of experts trained before it stay
+        del ppo["update_threads"]
+    spec = {"env": asdict(params.env), "phase": ph, "ppo": ppo}
     if params.train.warm_start:  # only when set: the hashes of experts trained from scratch stay
         spec["warm_start"] = params.train.warm_start
     if repeat:
@@ -113,6 +116,36 @@ def write_into(out_dir: Path, write: Any) -> None:
     for f in tmp.iterdir():
         f.replace(out_dir / f.name)
     tmp.rmdir()
+
+
+def configure_torch() -> None:
+    """Torch as SB3 training here wants it: 1 intra-op thread (see :class:`UpdateThreads`) and no
+    argument validation in ``torch.distributions`` (SB3 builds a Normal per forward pass; the checks
+    cost ~15 % of a 100-row inference and change no number)."""
+    torch.set_num_threads(1)
+    torch.distributions.Distribution.set_default_validate_args(False)
+
+
+class UpdateThreads(BaseCallback):
+    """Torch intra-op threads by PPO's phase: 1 while rollouts are collected (100-row inferences
+    between MuJoCo batch steps that already use both cores), ``threads`` during the gradient update,
+    when nothing else runs. Back to 1 when learning ends."""
+
+    def __init__(self, threads: int) -> None:
+        super().__init__()
+        self.threads = max(1, int(threads))
+
+    def _on_rollout_start(self) -> None:
+        torch.set_num_threads(1)
+
+    def _on_rollout_end(self) -> None:
+        torch.set_num_threads(self.threads)
+
+    def _on_training_end(self) -> None:
+        torch.set_num_threads(1)
+
+    def _on_step(self) -> bool:
+        return True
 
 
 class CurveLogger(BaseCallback):
@@ -444,7 +477,7 @@ def _train_leg(
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
     counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``)."""
-    torch.set_num_threads(1)
+    configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
     ppo = params.train.ppo
@@ -497,7 +530,9 @@ def _train_leg(
     )
     remaining = total_timesteps - done
     if remaining > 0:
-        model.learn(remaining, callback=cb, reset_num_timesteps=done == 0)
+        model.learn(
+            remaining, callback=[cb, UpdateThreads(ppo.update_threads)], reset_num_timesteps=done == 0
+        )
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
 

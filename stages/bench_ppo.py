@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.bench import run_ppo_bench
+from pipeline.bench import ppo_summary, run_ppo_bench
 from pipeline.cli import write_json
 from pipeline.config import load_params
 
@@ -14,10 +14,7 @@ def main(params_path: str = "params.yaml", out: str = "reports/bench_ppo.json") 
     params = load_params(params_path)
     res = run_ppo_bench(params, seed=params.seed)
     write_json(Path(out), res)
-    print(
-        f"PPO {res['ppo_env_steps_per_s']:,.0f} env steps/s, "
-        f"{res['ratio_vs_sb3_default_minibatch']:.1f}x SB3's default minibatch 64"
-    )
+    print(ppo_summary(res))
 
 
 if __name__ == "__main__":

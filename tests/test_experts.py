@@ -177,3 +177,50 @@ def test_pushoff_finetune_continues_the_base_expert(tmp_path, params_file):
     w1 = load_expert(out).model.policy.state_dict()
     assert any(not np.allclose(w0[k].numpy(), w1[k].numpy()) for k in w0)
     assert not (out / "checkpoint").exists() and not (out / "base" / "checkpoint").exists()
+
+
+def test_update_threads_apply_to_the_update_only_and_runs_repeat():
+    """``train.ppo.update_threads``: torch runs 1 thread while rollouts are collected (between MuJoCo's
+    2-thread batch steps), ``update_threads`` in the gradient update, 1 again after learning; and a
+    2-thread update is still deterministic: the same seed gives the same weights."""
+    import dataclasses
+
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from pipeline.config import load_params
+    from pipeline.experts import UpdateThreads, configure_torch, make_ppo, make_train_env
+
+    p = load_params(ROOT / "params.yaml")
+    ppo = dataclasses.replace(p.train.ppo, n_steps=16, batch_size=80, n_epochs=2, update_threads=2)
+
+    class Seen(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.collect: set[int] = set()
+
+        def _on_step(self) -> bool:
+            self.collect.add(torch.get_num_threads())
+            return True
+
+    def run() -> tuple[torch.Tensor, set[int], set[int]]:
+        configure_torch()
+        model = make_ppo(make_train_env(p, "pushoff", 5, num_envs=10), ppo, 5)
+        update: set[int] = set()
+        train = model.train
+
+        def spy() -> None:
+            update.add(torch.get_num_threads())
+            train()
+
+        model.train = spy
+        seen = Seen()
+        model.learn(3 * 16 * 10, callback=[seen, UpdateThreads(ppo.update_threads)])
+        assert torch.get_num_threads() == 1
+        w = torch.cat([t.detach().flatten() for t in model.policy.parameters()])
+        return w, seen.collect, update
+
+    w1, collect, update = run()
+    w2, _, _ = run()
+    assert collect == {1} and update == {2}
+    assert torch.equal(w1, w2)

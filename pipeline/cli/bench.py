@@ -63,25 +63,33 @@ def bench_ppo(
     phase: str = typer.Option("pushoff", help="Phase trained."),
     updates: int = typer.Option(4, help="PPO updates timed (100 envs x n_steps each)."),
     seed: int = typer.Option(0, help="Seed."),
+    controller: Path | None = typer.Option(
+        Path("models/release"), help="Experts folder for the corrector's RL env (--no-controller: skip)."
+    ),
     out: Path | None = typer.Option(None, help="Write the figures as JSON here."),
     params: Path = PARAMS_OPT,
 ) -> None:
-    """End-to-end PPO env steps/s with the project's settings vs SB3's default minibatch 64."""
-    from pipeline.bench import run_ppo_bench
+    """End-to-end PPO env steps/s against the env alone, the previous settings and SB3's default
+    minibatch 64, and the same for the corrector's RL env (~1 min)."""
+    from pipeline.bench import ppo_summary, run_ppo_bench
     from pipeline.config import check_phase, load_params
 
     p = load_params(params)
     check_phase(phase)
     if updates < 1:
         raise JumpError("--updates must be >= 1")
-    with console.status("benchmarking PPO"):
-        res = run_ppo_bench(p, phase=phase, updates=updates, seed=seed)
-    console.print(
-        f"PPO {res['ppo_env_steps_per_s']:,.0f} env steps/s (updates {res['ppo_update_time_share']:.0%} of "
-        f"wall) vs SB3 default minibatch {res['sb3_default_minibatch_env_steps_per_s']:,.0f} "
-        f"(updates {res['sb3_default_minibatch_update_time_share']:.0%}): "
-        f"{res['ratio_vs_sb3_default_minibatch']:.1f}x"
-    )
+    if controller is not None and not controller.is_dir():
+        raise JumpError(f"controller folder not found: {controller}")
+    with console.status("benchmarking PPO") as status:
+        res = run_ppo_bench(
+            p,
+            phase=phase,
+            updates=updates,
+            seed=seed,
+            controller=str(controller) if controller else None,
+            progress=lambda msg: status.update(f"benchmarking: {msg}"),
+        )
+    console.print(ppo_summary(res))
     if out:
         write_json(out, res)
         console.print(f"wrote {out}")
