@@ -93,6 +93,7 @@ def _write(
                 progress(i + 1)
     finally:
         ds.finalize()  # closes LeRobot's parquet writers, also on the way out of an error
+    _sort_stats(tmp / "meta" / "stats.json")
     card = create_lerobot_dataset_card(
         tags=["onelegjump", "skill-transition", "mujoco"],
         dataset_info=ds.meta.info,
@@ -255,12 +256,47 @@ def _non_finite(obj: Any, key: str = "") -> str | None:
     return None
 
 
+def _sort_stats(path: Path) -> None:
+    """Rewrite LeRobot's ``meta/stats.json`` with its keys sorted: LeRobot writes the same numbers
+    in an order that varies from run to run, so the folder's DVC hash changed on every harvest."""
+    if path.exists():
+        path.write_text(json.dumps(json.loads(path.read_text()), indent=4, sort_keys=True) + "\n")
+
+
+def _first_non_finite(f: Path, table, ep_idx: np.ndarray) -> str | None:
+    """The first numeric column of a data table with a NaN or infinite value, named with the
+    episode and frame that hold it, else None."""
+    import pyarrow as pa
+
+    for name in table.column_names:
+        col = table.column(name)
+        if not pa.types.is_floating(_arrow_leaf(col.type)):
+            continue
+        values = col.combine_chunks()
+        while (
+            pa.types.is_list(values.type)
+            or pa.types.is_fixed_size_list(values.type)
+            or pa.types.is_large_list(values.type)
+        ):
+            values = values.flatten()
+        x = values.to_numpy(zero_copy_only=False).reshape(table.num_rows, -1)
+        bad = ~np.isfinite(x).all(axis=1)
+        if bad.any():
+            row = int(np.argmax(bad))
+            return (
+                f"{f}: column {name} is not finite (episode {int(ep_idx[row])}, row {row}: "
+                f"{x[row][~np.isfinite(x[row])][0]})"
+            )
+    return None
+
+
 def verify_dataset(root: Path) -> dict[str, Any]:
     """Check a LeRobot v3 dataset on disk without LeRobot: every parquet file under ``data/`` and
     ``meta/`` opens and decodes; the data columns match ``meta/info.json``'s features; the rows
     per episode match the episodes index (``length``, ``dataset_from_index``/``dataset_to_index``,
     the data file it names) and the totals match ``info.json`` (``total_episodes``,
-    ``total_frames``); ``meta/stats.json`` holds only finite numbers. Raises :class:`JumpError`
+    ``total_frames``); every numeric frame column and ``meta/stats.json`` hold only finite numbers
+    (NaN or inf: the first bad column, episode and row are named). Raises :class:`JumpError`
     (one line, naming the bad file) at the first problem; returns the counts otherwise."""
     root = Path(root)
     info_f = root / "meta" / "info.json"
@@ -326,6 +362,9 @@ def verify_dataset(root: Path) -> dict[str, Any]:
         _check_columns(f, table.schema, features)
         ep_idx = np.asarray(table.column("episode_index").to_numpy()).ravel()
         index = np.asarray(table.column("index").to_numpy()).ravel()
+        bad = _first_non_finite(f, table, ep_idx)
+        if bad:
+            raise JumpError(bad)
         total += table.num_rows
         for e in np.unique(ep_idx):
             e = int(e)

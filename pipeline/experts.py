@@ -239,9 +239,18 @@ def _stable_data(raw: bytes) -> bytes:
     return json.dumps(data, indent=4).encode()
 
 
+def _stable_system_info(raw: bytes) -> bytes:
+    """SB3's ``system_info.txt`` without its OS line, which names the machine's kernel build: the
+    library versions it keeps are pinned by ``requirements.lock``, so the bytes do not depend on
+    the machine that trained."""
+    lines = raw.decode().splitlines(keepends=True)
+    return "".join(ln for ln in lines if not ln.startswith("- OS:")).encode()
+
+
 def save_model(model: Any, path: Path) -> None:
     """``model.save`` with the same bytes for the same weights: no clock-dependent attributes
-    (SB3 sets them again when learning starts), no memory addresses, fixed zip timestamps."""
+    (SB3 sets them again when learning starts), no memory addresses, no kernel build, fixed zip
+    timestamps."""
     buf = io.BytesIO()
     model.save(buf, exclude=_CLOCK_ATTRS)
     tmp = path.with_name(path.name + ".tmp")
@@ -251,7 +260,11 @@ def save_model(model: Any, path: Path) -> None:
             zi.compress_type = zipfile.ZIP_DEFLATED
             zi.external_attr = info.external_attr
             body = src.read(info.filename)
-            dst.writestr(zi, _stable_data(body) if info.filename == "data" else body)
+            if info.filename == "data":
+                body = _stable_data(body)
+            elif info.filename == "system_info.txt":
+                body = _stable_system_info(body)
+            dst.writestr(zi, body)
     tmp.replace(path)
 
 

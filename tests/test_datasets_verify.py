@@ -95,6 +95,35 @@ def nan_stats(root: Path) -> str:
     return f"{f}: not finite: action.mean[2] = nan"
 
 
+def _poison(root: Path, column: str, row: int, value: float) -> str:
+    """Write ``value`` into one number of ``column`` at ``row`` of the data file."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    f = root / DATA
+    table = pq.read_table(f)
+    col = table.column(column).combine_chunks()
+    x = np.array(col.to_pylist(), dtype=np.float32)
+    x.reshape(len(x), -1)[row, -1] = value
+    arr = pa.array(list(x), type=col.type) if x.ndim > 1 else pa.array(x, type=col.type)
+    pq.write_table(table.set_column(table.column_names.index(column), column, arr), f)
+    episode = row // 20
+    return f"{f}: column {column} is not finite (episode {episode}, row {row}: {value})"
+
+
+def nan_state(root: Path) -> str:
+    return _poison(root, "observation.state", 3, float("nan"))
+
+
+def inf_action(root: Path) -> str:
+    return _poison(root, "action", 25, float("inf"))
+
+
+def nan_reward(root: Path) -> str:  # a shape-(1,) feature, stored as a scalar column
+    return _poison(root, "next.reward", 39, float("-inf"))
+
+
 def invoke(*args: str):
     return CliRunner().invoke(app, list(args))
 
@@ -107,7 +136,8 @@ def test_good_dataset_is_ok(dataset):
 
 @pytest.mark.parametrize(
     "corrupt",
-    [truncate, delete, total_frames, drop_row, drop_column, wrong_shape, truncate_episodes_index, nan_stats],
+    [truncate, delete, total_frames, drop_row, drop_column, wrong_shape, truncate_episodes_index, nan_stats]
+    + [nan_state, inf_action, nan_reward],
 )
 @pytest.mark.parametrize("command", ["verify", "info"])
 def test_corrupt_dataset_is_one_line_naming_the_file(dataset, tmp_path, corrupt, command):
@@ -119,6 +149,15 @@ def test_corrupt_dataset_is_one_line_naming_the_file(dataset, tmp_path, corrupt,
     assert r.stdout == ""  # data info fails before printing anything
     err = r.stderr.strip()
     assert err.count("\n") == 0 and err.startswith("error: ") and msg in err, err
+
+
+def test_stats_json_is_written_with_sorted_keys(dataset):
+    """LeRobot writes stats.json in a run-dependent key order; ours is sorted, so two harvests of
+    the same frames give the same bytes (and the same DVC hash)."""
+    text = (dataset / "meta" / "stats.json").read_text()
+    stats = json.loads(text)
+    assert list(stats) == sorted(stats)
+    assert text == json.dumps(stats, indent=4, sort_keys=True) + "\n"
 
 
 def test_missing_dataset(tmp_path):

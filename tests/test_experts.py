@@ -132,6 +132,11 @@ def test_same_seed_same_expert(smoke_expert, tmp_path, params_file):
         assert (again / f).read_bytes() == (smoke_expert / f).read_bytes(), f
     ignored = (ROOT / ".dvcignore").read_text().split()
     assert "timing.json" in ignored and "sb3_log/" in ignored
+    # nothing in the zip names the machine (SB3's system_info.txt carries the kernel build)
+    import zipfile
+
+    info = zipfile.ZipFile(again / "model.zip").read("system_info.txt").decode()
+    assert "Stable-Baselines3:" in info and "- OS:" not in info
     assert "wall_s" in json.loads((again / "timing.json").read_text())
 
 
