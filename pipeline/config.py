@@ -8,6 +8,7 @@ rather than deep inside a training run.
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -524,7 +525,12 @@ def _convert(tp: Any, value: Any, key: str) -> Any:
             bad = missing[0] if missing else unknown[0]
             what = "missing" if missing else "unknown"
             raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (keys: {names})")
-        return {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
+        out = {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
+        if key.endswith("windows"):  # a window of no length never closes: the harvest would spin
+            bad = [k for k, v in out.items() if v <= 0]
+            if bad:
+                raise ConfigError(f"params.yaml: '{key}.{bad[0]}' must be > 0 s, got {out[bad[0]]}")
+        return out
     if tp is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"params.yaml: {key!r} must be true/false, got {value!r}")
@@ -532,6 +538,8 @@ def _convert(tp: Any, value: Any, key: str) -> Any:
     if tp in (int, float):
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"params.yaml: {key!r} must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"params.yaml: {key!r} must be a finite number, got {value!r}")
         if tp is int and float(value) != int(value):
             raise ConfigError(f"params.yaml: {key!r} must be an integer, got {value!r}")
         return tp(value)

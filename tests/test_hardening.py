@@ -1,0 +1,132 @@
+"""Hostile input, class by class: every bad number, count, seed, params value or output location is
+one red line, exit code 2, no traceback, and nothing written (issue 21)."""
+
+import copy
+import json
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from pipeline.cli import app, write_json
+from pipeline.config import load_raw, parse_params
+from pipeline.errors import ConfigError, JumpError
+from tests.conftest import RELEASE, ROOT
+
+
+def invoke(*args: str):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def assert_one_line_error(r, *fragments: str) -> None:
+    assert r.exit_code == 2, r.output
+    err = r.stderr.strip()
+    assert "Traceback" not in r.output and err.count("\n") == 0 and err.startswith("error: "), err
+    for f in fragments:
+        assert f in err, err
+
+
+EVAL = ("evaluate", "--controller", RELEASE, "--variant", "hard", "--episodes", "2")
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        ((*EVAL, "--disturb", "table2", "--scale", "nan"), "--scale must be a finite number, got nan"),
+        ((*EVAL, "--disturb", "table2", "--scale", "inf"), "--scale must be a finite number, got inf"),
+        ((*EVAL, "--seed", "-1"), "--seed must be in 0 .."),
+        ((*EVAL, "--seed", str(2**40)), "--seed must be in 0 .."),
+        (
+            ("evaluate", "--controller", RELEASE, "--episodes", "1000000000000"),
+            "--episodes 1,000,000,000,000",
+        ),
+        (("eval-expert", "flight", "--model", RELEASE / "flight", "--seed", "-3"), "--seed must be in"),
+        (("eval-expert", "flight", "--model", RELEASE / "flight", "--episodes", "10000000"), "--episodes"),
+        (("harvest", "--controller", RELEASE, "--envs", "99999999"), "--envs 99,999,999 is more"),
+        (("rollout", "--controller", RELEASE, "--seconds", "-inf"), "--seconds must be a finite number"),
+    ],
+)
+def test_numbers_are_numbers(args, msg):
+    assert_one_line_error(invoke(*args), msg)
+
+
+@pytest.mark.parametrize(
+    "where",
+    ["file_as_folder", "read_only_fs"],
+)
+@pytest.mark.parametrize(
+    "cmd",
+    [
+        ("evaluate", "--controller", RELEASE, "--episodes", "2"),
+        ("harvest", "--controller", RELEASE, "--windows", "1"),
+        ("train-corrector", "bc", "--controller", RELEASE, "--epochs", "1"),
+    ],
+)
+def test_an_unwritable_out_fails_before_the_run(tmp_path, where, cmd):
+    if where == "file_as_folder":
+        blocker = tmp_path / "a_file"
+        blocker.write_text("x")
+        out = blocker / "sub" / "out.json"
+        frag = "is not a folder"
+    else:
+        out = Path("/proc/sys/onelegjump_out")  # read-only for everyone, root included
+        frag = "is not writable"
+    r = invoke(*cmd, "--out", out)
+    assert_one_line_error(r, str(out), frag)
+    assert not out.exists()
+
+
+def test_os_errors_are_one_line(tmp_path):
+    """A folder where a file is read (IsADirectoryError) is an OSError: one line, exit 2."""
+    r = invoke("evaluate", "--controller", RELEASE, "--episodes", "2", "--params", tmp_path)
+    assert_one_line_error(r)
+
+
+@pytest.fixture()
+def raw():
+    return copy.deepcopy(load_raw(ROOT / "params.yaml"))
+
+
+@pytest.mark.parametrize(
+    "mutate, msg",
+    [
+        (lambda r: r["env"]["fall"].__setitem__("min_top_height", math.inf), "'env.fall.min_top_height'"),
+        (lambda r: r["env"].__setitem__("control_dt", math.nan), "'env.control_dt' must be a finite"),
+        (lambda r: r["phases"]["flight"]["omega"].__setitem__("h", math.nan), "'phases.flight.omega.h'"),
+        (lambda r: r["phases"]["landing"]["targets"].__setitem__("top_height", -math.inf), "top_height"),
+        (lambda r: r["disturbance"].__setitem__("velocity_mps", [0.46, math.nan]), "velocity_mps[1]"),
+        (
+            lambda r: r["transitions"]["windows"].__setitem__("t12", 0.0),
+            "'transitions.windows.t12' must be > 0",
+        ),
+        (
+            lambda r: r["transitions"]["windows"].__setitem__("t23", -1.0),
+            "'transitions.windows.t23' must be > 0",
+        ),
+    ],
+)
+def test_params_numbers_are_finite_and_in_range(raw, mutate, msg):
+    mutate(raw)
+    with pytest.raises(ConfigError, match=msg.replace("(", r"\(").replace("[", r"\[")):
+        parse_params(raw)
+
+
+def test_a_nan_params_file_is_one_line_on_the_cli(raw, tmp_path):
+    raw["env"]["fall"]["max_tilt_deg"] = math.nan
+    f = tmp_path / "params.yaml"
+    f.write_text(yaml.safe_dump(raw))
+    assert ".nan" in f.read_text()
+    r = invoke("evaluate", "--controller", RELEASE, "--episodes", "2", "--params", f)
+    assert_one_line_error(r, "'env.fall.max_tilt_deg' must be a finite number")
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_json_is_written_strictly(tmp_path, bad):
+    out = tmp_path / "m.json"
+    with pytest.raises(JumpError, match="refusing to write a NaN or infinite number"):
+        write_json(out, {"success_rate": 1.0, "apex_m": [2.4, bad]})
+    assert not out.exists() and not list(tmp_path.iterdir())
+    write_json(out, {"success_rate": 1.0})
+    assert json.loads(out.read_text()) == {"success_rate": 1.0}
