@@ -20,6 +20,7 @@ The episode adds the phase's own ``init.*_noise`` to a bank state (:class:`pipel
 from __future__ import annotations
 
 import json
+import zipfile
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -83,11 +84,13 @@ def load_bank(expert_dir: str | Path) -> StartBank:
             states = np.asarray(z["states"], np.float64)
             chain = np.asarray(z["chain_states"], np.float64) if "chain_states" in z.files else None
             meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
-    except (OSError, ValueError, KeyError) as exc:
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise JumpError(f"start bank {path} is unreadable ({exc.__class__.__name__}: {exc})") from None
     for name, a in (("states", states), ("chain_states", chain)):
         if a is not None and (a.ndim != 2 or a.shape[1] != S.STATE_DIM or not np.isfinite(a).all()):
             raise JumpError(f"start bank {path}: {name} must be finite, (m, {S.STATE_DIM}); got {a.shape}")
+    if states.shape[0] == 0:
+        raise JumpError(f"start bank {path}: no states (expected at least one row of {S.STATE_DIM})")
     return StartBank(states, chain, meta)
 
 

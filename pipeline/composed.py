@@ -328,6 +328,9 @@ class ComposedController:
         a_trans = np.where((obs.active >= 0)[:, None], a_trans, 0.0)
         a_fin = np.clip(a_sel + a_trans, -1.0, 1.0)
         a_fin[~self.alive] = 0.0
+        if not np.isfinite(a_fin).all():  # NaN passes np.clip; MuJoCo would only warn
+            who = "an expert" if not np.isfinite(a_sel[self.alive]).all() else "the corrector"
+            raise JumpError(f"{who} gave a NaN or infinite action; refusing to simulate it")
 
         blowup = self.sim.step(a_fin)
         s2 = self.sim.state()

@@ -172,8 +172,18 @@ def load_corrector(path: str | Path) -> NetworkCorrector:
     if not (d / "model.zip").exists() or not (d / "meta.json").exists():
         raise JumpError(f"no corrector at {d} (model.zip / meta.json missing)")
     torch.set_num_threads(1)
-    meta = json.loads((d / "meta.json").read_text())
-    model = PPO.load(d / "model.zip", device="cpu")
+    try:
+        meta = json.loads((d / "meta.json").read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        raise JumpError(f"{d / 'meta.json'}: not valid JSON") from None
+    if meta.get("stage") not in ("bc", "rl") or "extra_inputs" not in meta:
+        what = f"a {meta['phase']} expert" if "phase" in meta else "not a corrector"
+        raise JumpError(f"{d}: {what}, expected a corrector folder (jump train-corrector bc|rl)")
+    try:
+        model = PPO.load(d / "model.zip", device="cpu")
+    except Exception as exc:  # SB3 raises whatever zipfile, pickle or torch raise on a damaged file
+        what = exc.__class__.__name__
+        raise JumpError(f"{d / 'model.zip'}: not a readable SB3 corrector ({what})") from None
     want = obs_dim(bool(meta["extra_inputs"]))
     if model.observation_space.shape != (want,):
         raise JumpError(f"{d}: the network takes {model.observation_space.shape} inputs, meta says {want}")

@@ -218,6 +218,8 @@ def train_bc(
         total, count = 0.0, 0
         for xb, yb in loader:
             loss = ((action_mean(policy, xb) - yb) ** 2).mean()
+            if not torch.isfinite(loss):
+                raise JumpError(f"BC: the training loss is {float(loss)} in epoch {epoch}; no model written")
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -227,6 +229,8 @@ def train_bc(
         vl = val_losses()
         n_val = {t: len(v[0]) for t, v in val.items()}
         overall = sum(vl[t] * n_val[t] for t in vl) / max(sum(n_val.values()), 1)
+        if not np.isfinite(overall):
+            raise JumpError(f"BC: the validation loss is {overall} in epoch {epoch}; no model written")
         row = {"epoch": epoch, "train_loss": total / max(count, 1), "val_loss": overall}
         row.update({f"val_loss/{t}": v for t, v in vl.items()})
         rows.append(row)

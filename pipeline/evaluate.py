@@ -21,7 +21,8 @@ Figures per cell (variant x condition):
   ``switch_roll_rate_jump_max`` and ``switch_pitch_rate_jump_max`` (largest |delta roll rate| and
   |delta pitch rate|, rad/s, the posture discontinuity of the paper's Figs. 8-9);
 - ``correction_abs_mean_per_joint`` (the paper's Fig. 10): per transition, the mean |a_trans| of
-  each joint over the steps its window was the active one (0 for ``hard``).
+  each joint over the steps its window was the active one (0 for ``hard``); also as scalar keys
+  ``correction_<t>_j<k>`` (k = 1..6), since DVC's metrics drop list values.
 
 Variants: ``hard`` (no corrector), ``teacher`` (the BC labels themselves as the corrector, an
 oracle: the search label in the start's window, found on copies of these very starts, and the ramp
@@ -195,6 +196,12 @@ def evaluate(
         "switch_pitch_rate_jump_max": {t: float(rate_jump[:, i, 1].max()) for i, t in enumerate(TRANSITIONS)},
         "correction_abs_mean_per_joint": {
             t: (corr_sum[i] / max(corr_n[i], 1)).round(6).tolist() for i, t in enumerate(TRANSITIONS)
+        },
+        # the same as scalars, which `dvc metrics show|diff` and `dvc plots` see (they drop lists)
+        **{
+            f"correction_{t}_j{j + 1}": round(float(corr_sum[i][j] / max(corr_n[i], 1)), 6)
+            for i, t in enumerate(TRANSITIONS)
+            for j in range(6)
         },
         "disturb_scale": disturb_scale,
         "switch_action_jump_mean": {

@@ -429,6 +429,8 @@ def train_expert(
             raise JumpError(f"train.warm_start: no {phase} expert in {params.train.warm_start}")
         done = int(json.loads((src / "meta.json").read_text())["timesteps"])
         total = done + total_timesteps + finetune_timesteps
+        if progress is not None:  # this run's steps, not the warm-start expert's counter
+            args = (resume, num_envs, lambda steps, row: progress(steps - done, row), bank)
         return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src)
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
         return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None)
@@ -594,8 +596,10 @@ class Expert:
         return np.clip(a, -1.0, 1.0)
 
 
-def load_expert(path: str | Path) -> Expert:
-    """Load an expert folder (or its ``model.zip``) written by :func:`train_expert`."""
+def load_expert(path: str | Path, phase: str | None = None) -> Expert:
+    """Load an expert folder (or its ``model.zip``) written by :func:`train_expert`. With ``phase``,
+    the folder must hold that phase's expert (its ``meta.json``). A damaged or foreign file is a
+    one-line :class:`JumpError` naming it and what was expected."""
     import pickle
 
     p = Path(path)
@@ -603,12 +607,39 @@ def load_expert(path: str | Path) -> Expert:
     if not (d / "model.zip").exists():
         raise JumpError(f"no expert at {d} (model.zip missing)")
     torch.set_num_threads(1)
-    model = PPO.load(d / "model.zip", device="cpu")
+    meta: dict[str, Any] = {}
+    if (d / "meta.json").exists():
+        try:
+            meta = json.loads((d / "meta.json").read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            raise JumpError(f"{d / 'meta.json'}: not valid JSON") from None
+    if meta.get("stage") in ("bc", "rl") or "bc_val_loss" in meta:
+        raise JumpError(f"{d}: a corrector, not a phase expert (expected a PPO expert folder)")
+    if phase is not None and meta.get("phase") not in (None, phase):
+        raise JumpError(f"{d}: a {meta['phase']} expert, expected the {phase} expert")
+    try:
+        model = PPO.load(d / "model.zip", device="cpu")
+    except Exception as exc:  # SB3 raises whatever zipfile, pickle or torch raise on a damaged file
+        raise JumpError(
+            f"{d / 'model.zip'}: not a readable SB3 PPO model ({exc.__class__.__name__})"
+        ) from None
+    if model.observation_space.shape != (S.STATE_DIM,) or model.action_space.shape != (6,):
+        raise JumpError(
+            f"{d / 'model.zip'}: observations {model.observation_space.shape}, actions "
+            f"{model.action_space.shape}; a phase expert takes ({S.STATE_DIM},) and gives (6,)"
+        )
     obs_rms, clip_obs, eps = None, 10.0, 1e-8
     if (d / "vecnormalize.pkl").exists():
-        with (d / "vecnormalize.pkl").open("rb") as f:
-            vn = pickle.load(f)
-        if vn.norm_obs:
+        try:
+            with (d / "vecnormalize.pkl").open("rb") as f:
+                vn = pickle.load(f)
+            norm_obs = vn.norm_obs
+        except Exception as exc:  # unpickling garbage raises almost anything
+            raise JumpError(
+                f"{d / 'vecnormalize.pkl'}: not a readable SB3 VecNormalize file ({exc.__class__.__name__})"
+            ) from None
+        if norm_obs:
             obs_rms, clip_obs, eps = vn.obs_rms, vn.clip_obs, vn.epsilon
-    meta = json.loads((d / "meta.json").read_text()) if (d / "meta.json").exists() else {}
+            if np.shape(obs_rms.mean) != (S.STATE_DIM,):
+                raise JumpError(f"{d / 'vecnormalize.pkl'}: statistics of shape {np.shape(obs_rms.mean)}")
     return Expert(model, obs_rms, clip_obs, eps, meta)

@@ -12,6 +12,7 @@ they complete (step, then env index), so the same seed gives the same datasets.
 from __future__ import annotations
 
 import json
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -35,7 +36,7 @@ def load_experts(controller_dir: Path) -> dict[int, Any]:
     controller_dir = Path(controller_dir)
     if not controller_dir.is_dir():
         raise JumpError(f"controller folder not found: {controller_dir}")
-    return {n: load_expert(controller_dir / d) for n, d in PHASE_DIRS.items()}
+    return {n: load_expert(controller_dir / d, phase=d) for n, d in PHASE_DIRS.items()}
 
 
 def collect_windows(
@@ -130,6 +131,51 @@ def _unclocked(report: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in report.items() if k not in CLOCK_KEYS}
 
 
+def _aside(out_root: Path, what: str) -> Path:
+    """The sibling folder of ``out_root`` that holds the ``new`` set while it is written, or the
+    ``old`` set while the new one is moved in (same file system: each move is one rename)."""
+    return out_root.with_name(f".{out_root.name}.{what}")
+
+
+COMPLETE = ".complete"  # marker: the new set in the staging folder is whole
+
+
+def recover_harvest(out_root: Path) -> None:
+    """Finish or undo a harvest that was killed: a whole new set waiting beside ``out_root``
+    (its marker written) goes into place; else the old set comes back; leftovers are removed."""
+    new, old = _aside(out_root, "new"), _aside(out_root, "old")
+    if not out_root.exists():
+        if (new / COMPLETE).exists():
+            new.rename(out_root)
+        elif old.exists():
+            old.rename(out_root)
+    elif new.exists():  # killed while the old root's other entries moved over: they go back
+        for entry in new.iterdir():
+            if entry.name not in TRANSITIONS and entry.name != COMPLETE and not entry.name.startswith("."):
+                entry.rename(out_root / entry.name)
+    (out_root / COMPLETE).unlink(missing_ok=True)
+    for d in (new, old):
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def _swap_in(new: Path, out_root: Path) -> None:
+    """Replace ``out_root`` by the complete set in ``new`` with two renames; entries of the old
+    root that are not datasets of this harvest move over first. A kill at any point leaves the old
+    set or the new one, which :func:`recover_harvest` settles on the next run."""
+    (new / COMPLETE).write_text("")
+    if out_root.exists():
+        for entry in out_root.iterdir():
+            if entry.name not in TRANSITIONS and not (new / entry.name).exists():
+                entry.rename(new / entry.name)
+        old = _aside(out_root, "old")
+        out_root.rename(old)
+        new.rename(out_root)
+        shutil.rmtree(old)
+    else:
+        new.rename(out_root)
+    (out_root / COMPLETE).unlink()
+
+
 def harvest(
     controller_dir: Path,
     out_root: Path,
@@ -141,7 +187,13 @@ def harvest(
     replace: bool = False,
     progress: Callable[[str, dict[str, int]], None] | None = None,
 ) -> dict[str, Any]:
-    """Collect the windows and write ``out_root/{t31,t12,t23}``; returns the harvest report."""
+    """Collect the windows and write ``out_root/{t31,t12,t23}``; returns the harvest report.
+
+    All or nothing: the three datasets are written into a folder beside ``out_root`` and swapped in
+    together once all three are complete, so a crash or a kill leaves the old set or the new one
+    (:func:`recover_harvest`, run first, settles a harvest killed during the swap)."""
+    out_root = Path(out_root)
+    recover_harvest(out_root)
     if not replace:
         for t in TRANSITIONS:
             if (out_root / t).exists():
@@ -160,6 +212,30 @@ def harvest(
     report["controller"] = str(controller_dir)
     report["experts"] = {PHASE_DIRS[n]: e.meta.get("params_hash") for n, e in experts.items()}
     t1 = time.perf_counter()
+    staging = _aside(out_root, "new")
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir(parents=True)
+    try:
+        _write_all(staging, kept, report, params, controller_dir, seed, num_envs, progress)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)  # the old set stays as it was
+        raise
+    _swap_in(staging, out_root)
+    report["write_s"] = time.perf_counter() - t1
+    return report
+
+
+def _write_all(
+    staging: Path,
+    kept: dict[str, list[dict[str, np.ndarray]]],
+    report: dict[str, Any],
+    params: Params,
+    controller_dir: Path,
+    seed: int,
+    num_envs: int,
+    progress: Callable[[str, dict[str, int]], None] | None,
+) -> None:
+    """The three datasets, written into ``staging``."""
     for t in TRANSITIONS:
         a, b = TRANSITION_PHASES[t]
         desc = "\n".join(
@@ -181,14 +257,12 @@ def harvest(
             ]
         )
         write_dataset(
-            out_root,
+            staging,
             t,
             kept[t],
             task=f"transition {t}: {PHASE_NAMES[a]} -> {PHASE_NAMES[b]}",
             description=desc,
-            replace=replace,
+            replace=True,
             extra_files={"harvest.json": json.dumps({**_unclocked(report), "transition": t}, indent=2)},
             progress=None if progress is None else (lambda i, t=t: progress(f"write {t}", {t: i})),
         )
-    report["write_s"] = time.perf_counter() - t1
-    return report

@@ -160,6 +160,8 @@ def test_evaluate_variant_reports_corrections_per_joint(variant, bc_dir, tmp_pat
     corr = res["correction_abs_mean_per_joint"]
     assert set(corr) == {"t31", "t12", "t23"} and all(len(v) == 6 for v in corr.values())
     assert max(max(v) for v in corr.values()) > 0  # it did correct somewhere
+    for t, per_joint in corr.items():  # the scalar keys DVC sees hold the same figures
+        assert [res[f"correction_{t}_j{j}"] for j in range(1, 7)] == pytest.approx(per_joint, abs=1e-6)
 
 
 def test_missing_corrector_is_one_clear_error(tmp_path):

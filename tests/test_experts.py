@@ -229,3 +229,22 @@ def test_update_threads_apply_to_the_update_only_and_runs_repeat():
     w2, _, _ = run()
     assert collect == {1} and update == {2}
     assert torch.equal(w1, w2)
+
+
+def test_a_warm_started_progress_counts_this_runs_steps(tmp_path):
+    """Going on from a released expert (``train.warm_start``), the progress reports the steps of this
+    run (0 .. its budget), not the released expert's counter (which read 8,012,800 / 1,500,001)."""
+    import dataclasses
+
+    from pipeline.config import load_params
+    from pipeline.experts import train_expert
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    p = dataclasses.replace(p, train=dataclasses.replace(p.train, warm_start=str(RELEASE)))
+    seen: list[int] = []
+    meta = train_expert("pushoff", p, tmp_path / "pushoff", total_timesteps=1280, finetune_timesteps=0,
+                        seed=4, num_envs=10, progress=lambda steps, row: seen.append(steps))  # fmt: skip
+    assert seen and seen[-1] == 1280 and all(0 < s <= 1280 for s in seen)
+    released = json.loads((RELEASE / "pushoff" / "meta.json").read_text())["timesteps"]
+    assert meta["timesteps"] == released + 1280

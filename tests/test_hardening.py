@@ -122,11 +122,115 @@ def test_a_nan_params_file_is_one_line_on_the_cli(raw, tmp_path):
     assert_one_line_error(r, "'env.fall.max_tilt_deg' must be a finite number")
 
 
-@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+@pytest.mark.parametrize("bad", [math.inf, -math.inf])
 def test_json_is_written_strictly(tmp_path, bad):
     out = tmp_path / "m.json"
-    with pytest.raises(JumpError, match="refusing to write a NaN or infinite number"):
+    with pytest.raises(JumpError, match="refusing to write an infinite number"):
         write_json(out, {"success_rate": 1.0, "apex_m": [2.4, bad]})
     assert not out.exists() and not list(tmp_path.iterdir())
-    write_json(out, {"success_rate": 1.0})
-    assert json.loads(out.read_text()) == {"success_rate": 1.0}
+    write_json(out, {"success_rate": 1.0, "apex_m_mean_per_cycle": [2.3, math.nan], "x": {"y": math.nan}})
+    text = out.read_text()
+    assert "NaN" not in text
+    assert json.loads(text) == {"success_rate": 1.0, "apex_m_mean_per_cycle": [2.3, None], "x": {"y": None}}
+
+
+def _controller(tmp_path: Path) -> Path:
+    """A copy of the released controller (experts only)."""
+    import shutil
+
+    c = tmp_path / "controller"
+    for d in ("pushoff", "flight", "landing"):
+        shutil.copytree(RELEASE / d, c / d)
+    return c
+
+
+def _truncate(f: Path) -> None:
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 3])
+
+
+def _garbage(f: Path) -> None:
+    f.write_bytes(b"\x80\x04not a pickle at all" * 7)
+
+
+@pytest.mark.parametrize(
+    "damage, frag",
+    [
+        (lambda c: None, None),
+        (lambda c: _controller_swap(c, "pushoff", "flight"), "a flight expert, expected the pushoff expert"),
+        (lambda c: _controller_swap(c, "landing", "flight"), "a landing expert, expected the flight expert"),
+        (lambda c: _truncate(c / "flight" / "model.zip"), "model.zip: not a readable SB3 PPO model"),
+        (lambda c: _garbage(c / "landing" / "model.zip"), "model.zip: not a readable SB3 PPO model"),
+        (lambda c: _garbage(c / "pushoff" / "vecnormalize.pkl"), "vecnormalize.pkl: not a readable SB3"),
+        (lambda c: _truncate(c / "flight" / "vecnormalize.pkl"), "vecnormalize.pkl: not a readable SB3"),
+        (lambda c: (c / "landing" / "meta.json").write_text("{oops"), "meta.json: not valid JSON"),
+    ],
+)
+def test_every_model_is_checked_for_what_it_is(tmp_path, damage, frag):
+    c = _controller(tmp_path)
+    damage(c)
+    r = invoke("evaluate", "--controller", c, "--episodes", "2", "--cycles", "1", "--seed", "5")
+    if frag is None:
+        assert r.exit_code == 0, r.output
+    else:
+        assert_one_line_error(r, frag)
+
+
+def _controller_swap(c: Path, a: str, b: str) -> None:
+    (c / a).rename(c / "tmp")
+    (c / b).rename(c / a)
+    (c / "tmp").rename(c / b)
+
+
+def test_a_corrector_is_not_an_expert_and_back(tmp_path):
+    r = invoke("eval-expert", "flight", "--model", RELEASE / "corrector" / "rl", "--episodes", "2")
+    assert_one_line_error(r, "a corrector, not a phase expert")
+    r = invoke("evaluate", "--controller", RELEASE, "--variant", "rl", "--corrector", RELEASE / "flight",
+               "--episodes", "2")  # fmt: skip
+    assert_one_line_error(r, "a flight expert, expected a corrector folder")
+
+
+@pytest.mark.parametrize("damage", ["truncate", "empty", "nan"])
+def test_a_damaged_start_bank_is_one_line(tmp_path, damage):
+    import shutil
+
+    import numpy as np
+
+    from pipeline.banks import load_bank
+
+    model = tmp_path / "landing"
+    shutil.copytree(RELEASE / "landing", model)
+    f = model / "start_bank.npz"
+    if damage == "truncate":
+        f.write_bytes(f.read_bytes()[:5000])
+        frag = "is unreadable"
+    else:
+        states = load_bank(f).states.copy()
+        states = states[:0] if damage == "empty" else states
+        if damage == "nan":
+            states[3, 4] = np.nan
+        np.savez(f, states=states)
+        frag = "no states" if damage == "empty" else "must be finite"
+    with pytest.raises(JumpError, match=frag):
+        load_bank(f)
+    r = invoke("eval-expert", "landing", "--model", model, "--episodes", "2")
+    assert_one_line_error(r, str(f), frag)
+
+
+def test_a_nan_action_is_refused(tmp_path):
+    """A controller whose expert answers NaN stops the evaluation with one line, not a success 0."""
+    import numpy as np
+
+    from pipeline.composed import ComposedController
+    from pipeline.config import load_params
+    from pipeline.harvest import load_experts
+
+    experts = load_experts(RELEASE)
+
+    class Broken:
+        def act(self, states):
+            return np.full((len(states), 6), np.nan)
+
+    experts[1] = Broken()
+    ctl = ComposedController(experts, load_params(ROOT / "params.yaml"), num_envs=3, seed=0)
+    with pytest.raises(JumpError, match="an expert gave a NaN or infinite action"):
+        ctl.step()

@@ -134,3 +134,81 @@ def test_data_info_and_show(harvested, tmp_path):
     assert r.returncode == 2 and "not a LeRobot dataset" in r.stderr
     info = json.loads((harvested / "t31" / "harvest.json").read_text())
     assert info["windows"]["t31"] == WINDOWS
+
+
+def _snapshot(root: Path) -> dict[str, bytes]:
+    return {str(f.relative_to(root)): f.read_bytes() for f in sorted(root.rglob("*")) if f.is_file()}
+
+
+def test_replace_killed_mid_write_keeps_the_old_set(harvested, tmp_path, monkeypatch):
+    """``--replace`` killed while the second dataset is written: all three old datasets are
+    untouched, and nothing is left beside them that a later run trips on."""
+    import shutil
+
+    import pipeline.harvest as H
+    from pipeline.config import load_params
+
+    root = tmp_path / "transitions"
+    shutil.copytree(harvested, root)
+    before = _snapshot(root)
+    real = H.write_dataset
+    calls = {"n": 0}
+
+    def killed(*a, **kw):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+
+    monkeypatch.setattr(H, "write_dataset", killed)
+    params = load_params(ROOT / "params.yaml")
+    with pytest.raises(KeyboardInterrupt):
+        H.harvest(RELEASE, root, params, windows=1, num_envs=20, seed=11, replace=True)
+    assert _snapshot(root) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["transitions"]
+    monkeypatch.setattr(H, "write_dataset", real)
+    rep = H.harvest(RELEASE, root, params, windows=1, num_envs=20, seed=11, replace=True)
+    assert rep["windows"] == {"t31": 1, "t12": 1, "t23": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["transitions"]
+    for t in ("t31", "t12", "t23"):
+        assert json.loads((root / t / "meta" / "info.json").read_text())["total_episodes"] == 1
+
+
+@pytest.mark.parametrize("kill_at", [0, 1, 2, 3])
+def test_a_kill_during_the_swap_leaves_one_whole_set(harvested, tmp_path, monkeypatch, kill_at):
+    """The swap is three renames and a delete; killed before rename 0, 1, 2 or the delete (3), the next run's
+    :func:`recover_harvest` finds either the whole old set or the whole new one, and no leftovers.
+    The old root's other files survive either way."""
+    import shutil
+
+    import pipeline.harvest as H
+
+    root = tmp_path / "transitions"
+    shutil.copytree(harvested, root)
+    (root / "notes.txt").write_text("mine")
+    old = _snapshot(root)
+    new = H._aside(root, "new")
+    shutil.copytree(harvested, new)
+    (new / "t31" / "harvest.json").write_text('{"new": true}')
+    want_new = {**_snapshot(new), "notes.txt": b"mine"}
+    real = Path.rename
+    done = {"n": 0}
+
+    def rename(self, target):
+        if done["n"] == kill_at:
+            raise KeyboardInterrupt
+        done["n"] += 1
+        return real(self, target)
+
+    def rmtree(*a, **kw):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Path, "rename", rename)
+    monkeypatch.setattr(H.shutil, "rmtree", rmtree)
+    with pytest.raises(KeyboardInterrupt):
+        H._swap_in(new, root)
+    assert done["n"] == kill_at
+    monkeypatch.undo()
+    H.recover_harvest(root)
+    assert _snapshot(root) in (old, want_new)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["transitions"]

@@ -65,6 +65,7 @@ CELL_KEYS = [
     "switch_roll_rate_jump_max",
     "switch_pitch_rate_jump_max",
     "correction_abs_mean_per_joint",
+    "correction_t23_j3",
     "survival_per_cycle",
     "apex_m_mean_per_cycle",
     "success_rate_per_seed",
@@ -161,6 +162,7 @@ def test_metrics_schema(repro):
         assert np.all(np.diff(conds["nominal_5_cycles"]["survival_per_cycle"]) <= 1e-9)  # survival only falls
     shown = dvc(copy, "metrics", "show").stdout
     assert "reports/metrics.json" in shown and "success_rate" in shown
+    assert "correction_t31_j3" in shown  # per-joint corrections reach DVC as scalars
 
 
 def test_sweep_schema(repro):
