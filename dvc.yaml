@@ -6,6 +6,25 @@ stages:
       - pipeline/env.py
       - pipeline/sim.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/corrector.py
+      - pipeline/corrector_env.py
+      - pipeline/corrector_train.py
+      - pipeline/datasets.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/io.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/state.py
+      - pipeline/transitions.py
+      - stages/bench_env.py
     params:
       - env
       - bench
@@ -25,6 +44,21 @@ stages:
       - pipeline/corrector.py
       - pipeline/composed.py
       - models/release
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/datasets.py
+      - pipeline/errors.py
+      - pipeline/harvest.py
+      - pipeline/io.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/state.py
+      - pipeline/transitions.py
+      - stages/bench_ppo.py
+      - pipeline/assets/onelegjump.xml
     params:
       - env
       - train.ppo
@@ -47,6 +81,12 @@ stages:
       - pipeline/rewards.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/__init__.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/errors.py
+      - pipeline/robot.py
+      - pipeline/transitions.py
     params:
       - seed
       - profile
@@ -75,6 +115,12 @@ stages:
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
       - models/experts/pushoff_crouch
+      - pipeline/__init__.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/errors.py
+      - pipeline/robot.py
+      - pipeline/transitions.py
     params:
       - seed
       - profile
@@ -104,6 +150,12 @@ stages:
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
       - models/experts/flight
+      - pipeline/__init__.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/errors.py
+      - pipeline/robot.py
+      - pipeline/transitions.py
     params:
       - seed
       - profile
@@ -139,6 +191,11 @@ stages:
       - models/experts/pushoff_crouch
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/config.py
+      - pipeline/errors.py
+      - pipeline/robot.py
+      - stages/__init__.py
     params:
       - seed
       - profile
@@ -163,6 +220,21 @@ stages:
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/io.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/transitions.py
+      - pipeline/assets/onelegjump.xml
     params:
       - seed
       - phases
@@ -184,6 +256,18 @@ stages:
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
     params:
       - seed
       - profile
@@ -206,6 +290,20 @@ stages:
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
     params:
       - profile
       - env
@@ -231,6 +329,22 @@ stages:
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/datasets.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/transitions.py
+      - pipeline/assets/onelegjump.xml
     params:
       - seed
       - profile
@@ -262,6 +376,20 @@ stages:
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/datasets.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
     params:
       - profile
       - env
@@ -291,6 +419,22 @@ stages:
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/datasets.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/io.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
     params:
       - env
       - phases
@@ -318,6 +462,22 @@ stages:
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/config.py
+      - pipeline/datasets.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/io.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/assets/onelegjump.xml
     params:
       - env
       - phases
@@ -347,6 +507,27 @@ stages:
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
+      - pipeline/__init__.py
+      - pipeline/banks.py
+      - pipeline/composed.py
+      - pipeline/config.py
+      - pipeline/corrector.py
+      - pipeline/datasets.py
+      - pipeline/env.py
+      - pipeline/errors.py
+      - pipeline/eval_expert.py
+      - pipeline/experts.py
+      - pipeline/harvest.py
+      - pipeline/keys.py
+      - pipeline/phases.py
+      - pipeline/release.py
+      - pipeline/rewards.py
+      - pipeline/robot.py
+      - pipeline/search_teacher.py
+      - pipeline/sim.py
+      - pipeline/state.py
+      - pipeline/transitions.py
+      - pipeline/assets/onelegjump.xml
     params:
       - env
       - phases

@@ -6,8 +6,8 @@ import sys
 from pathlib import Path
 
 from pipeline.bench import run_env_bench
-from pipeline.cli import write_json
 from pipeline.config import load_params
+from pipeline.io import write_json
 
 
 def main(params_path: str = "params.yaml", out: str = "reports/bench_env.json") -> None:

@@ -6,10 +6,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.cli import write_json
 from pipeline.config import PHASES, load_params
 from pipeline.errors import ConfigError
 from pipeline.eval_expert import evaluate_expert_seeds, summary
+from pipeline.io import write_json
 
 
 def main(

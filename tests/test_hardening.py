@@ -10,9 +10,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from pipeline.cli import app, write_json
+from pipeline.cli import app
 from pipeline.config import load_raw, parse_params
 from pipeline.errors import ConfigError, JumpError
+from pipeline.io import write_json
 from tests.conftest import RELEASE, ROOT
 
 
