@@ -210,6 +210,18 @@ def plot_sweep(sweep: dict[str, dict[str, dict[str, Any]]], path: Path) -> Path:
 
 
 # ----------------------------------------------------------------------------------------- tables
+def _null_to_nan(obj: Any) -> Any:
+    """JSON's ``null`` (a figure over no episodes, :func:`pipeline.io.write_json`) back to NaN, which
+    the tables print as n/a and the plots skip."""
+    if obj is None:
+        return float("nan")
+    if isinstance(obj, dict):
+        return {k: _null_to_nan(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_null_to_nan(v) for v in obj]
+    return obj
+
+
 def _md_table(header: list[str]) -> list[str]:
     """A markdown table's first two lines: the header and its separator."""
     return ["| " + " | ".join(header) + " |", "| --- " * len(header) + "|"]
@@ -459,13 +471,14 @@ def build_report(
 ) -> Path:
     """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path.
     ``experts_path``: the experts' figures on their seed sets (``reports/experts.json``), if any."""
-    metrics = read_json(metrics_path, "evaluation matrix")
+    metrics = _null_to_nan(read_json(metrics_path, "evaluation matrix"))
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
         raise JumpError(f"{metrics_path}: not an evaluation matrix (expected hard, ... x nominal, disturbed)")
     sweep = read_json(sweep_path, "sweep") if sweep_path is not None and sweep_path.exists() else None
+    sweep = _null_to_nan(sweep)
     has_experts = experts_path is not None and experts_path.exists()
-    experts = read_json(experts_path, "expert evaluation") if has_experts else None
+    experts = _null_to_nan(read_json(experts_path, "expert evaluation")) if has_experts else None
     fig_dir = out / FIGURES
     fig_dir.mkdir(parents=True, exist_ok=True)
     dt = params.env.control_dt

@@ -102,3 +102,21 @@ def test_experts_table_has_one_column_per_seed_set():
 def test_report_refuses_a_missing_matrix(tmp_path):
     r = jump("report", "--metrics", str(tmp_path / "none.json"), "--out", str(tmp_path), check=False)
     assert r.returncode == 2 and "evaluation matrix not found" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_figure_over_no_episodes_is_null_in_json_and_na_in_the_report(tmp_path):
+    """The apex of a cycle no env reached is NaN: written as JSON null (strict JSON), read back as
+    NaN, printed n/a and skipped by the plots (a null once crashed the cycles plot)."""
+    from pipeline.io import write_json
+    from pipeline.report import _null_to_nan, cycles_table, plot_cycles
+
+    cell = json.loads((ROOT / "reports/metrics.json").read_text())["hard"]["nominal_5_cycles"]
+    cell = {**cell, "apex_m_mean_per_cycle": [2.3, 2.0, float("nan"), float("nan"), float("nan")],
+            "apex_m_std_per_cycle": [0.02, 0.05, float("nan"), float("nan"), float("nan")]}  # fmt: skip
+    write_json(tmp_path / "m.json", {"hard": {"nominal_5_cycles": cell}})
+    raw = (tmp_path / "m.json").read_text()
+    assert "NaN" not in raw and "null" in raw
+    metrics = _null_to_nan(json.loads(raw))
+    assert "n/a" in cycles_table(metrics, "nominal_5_cycles")
+    png = plot_cycles(metrics, "nominal_5_cycles", tmp_path / "cycles.png")
+    assert png.stat().st_size > 1000
