@@ -25,6 +25,8 @@ stages:
       - pipeline/state.py
       - pipeline/transitions.py
       - stages/bench_env.py
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - env
       - bench
@@ -59,6 +61,8 @@ stages:
       - pipeline/transitions.py
       - stages/bench_ppo.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - env
       - train.ppo
@@ -87,7 +91,11 @@ stages:
       - pipeline/errors.py
       - pipeline/robot.py
       - pipeline/transitions.py
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
+      - robust
+      - disturbance
       - seed
       - profile
       - env
@@ -121,7 +129,11 @@ stages:
       - pipeline/errors.py
       - pipeline/robot.py
       - pipeline/transitions.py
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
+      - robust
+      - disturbance
       - seed
       - profile
       - env
@@ -156,6 +168,8 @@ stages:
       - pipeline/errors.py
       - pipeline/robot.py
       - pipeline/transitions.py
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - seed
       - profile
@@ -196,7 +210,11 @@ stages:
       - pipeline/errors.py
       - pipeline/robot.py
       - stages/__init__.py
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
+      - robust
+      - disturbance
       - seed
       - profile
       - env
@@ -235,7 +253,10 @@ stages:
       - pipeline/state.py
       - pipeline/transitions.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
     params:
+      - robust
+      - disturbance
       - seed
       - phases
       - repeat
@@ -268,6 +289,8 @@ stages:
       - pipeline/sim.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - seed
       - profile
@@ -304,6 +327,8 @@ stages:
       - pipeline/sim.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - profile
       - env
@@ -345,6 +370,8 @@ stages:
       - pipeline/state.py
       - pipeline/transitions.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - seed
       - profile
@@ -390,6 +417,8 @@ stages:
       - pipeline/sim.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - profile
       - env
@@ -435,6 +464,8 @@ stages:
       - pipeline/sim.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - env
       - phases
@@ -478,6 +509,8 @@ stages:
       - pipeline/sim.py
       - pipeline/state.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
+      - pipeline/eval_expert.py
     params:
       - env
       - phases
@@ -528,6 +561,7 @@ stages:
       - pipeline/state.py
       - pipeline/transitions.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/disturbance.py
     params:
       - env
       - phases

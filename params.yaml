@@ -156,6 +156,14 @@ train:
     norm_reward: true
     update_threads: 2       # torch threads in the gradient update (collection runs on 1): 1.3x updates
   checkpoint_every: 10      # updates between checkpoints (resume point)
+  # keep the best policy on validation starts (issue 20; pipeline.experts.BestOnValidation): every
+  # `every` updates the deterministic policy of each phase listed runs `episodes` episodes from seed
+  # `seed` (flight, landing: the chain's hand-overs); the expert written is the best. [] = the last.
+  select:
+    phases: []
+    every: 20
+    episodes: 100
+    seed: 4000
   warm_start: null          # or a folder with pushoff/ flight/ landing/ (models/release): go on from those
   timesteps:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}
@@ -183,6 +191,12 @@ repeat:
   bank_cycles: 1          # 3 -> 1 hand-overs of the chain's first bank_cycles jumps
   timesteps_smoke: 6400
   timesteps_full: 1500000
+
+# Robust experts (issue 20; extension, pipeline/disturbance.py): the push-off trains from crouches with
+# Table 2 errors x U(0, scale_max) (its 3 -> 1 hand-over starts stay as they are); the flight's bank
+# holds those takeoffs and the landing's those flights' touchdowns. 0: the paper's nominal chain.
+robust:
+  scale_max: 0.0
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

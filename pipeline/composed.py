@@ -27,6 +27,7 @@ import numpy as np
 
 from pipeline import state as S
 from pipeline.config import Params
+from pipeline.disturbance import apply_disturbance, sample_disturbance
 from pipeline.errors import JumpError
 from pipeline.phases import PhaseTask
 from pipeline.sim import RobotBatch
@@ -56,29 +57,6 @@ Corrector = Callable[[CorrectorInput], np.ndarray]
 def teacher_oracle(inp: CorrectorInput) -> np.ndarray:
     """The BC label used as the corrector itself (``jump evaluate --variant teacher``)."""
     return inp.teacher
-
-
-def sample_disturbance(
-    rng: np.random.Generator, n: int, params: Params, scale: float | np.ndarray = 1.0
-) -> tuple[np.ndarray, ...]:
-    """Table 2 initial-state errors for n envs: joint angles (n, 6) rad, base roll/pitch/yaw (n, 3)
-    rad, base linear velocity (n, 3) m/s. Each magnitude is |N(mean, std)|; joint and base angle
-    errors get a random sign each; the velocity error points along a uniformly random horizontal
-    direction. ``scale`` (scalar or (n,)) multiplies every error (the sweep's k x Table 2)."""
-    d = params.disturbance
-    k = np.broadcast_to(np.asarray(scale, float), (n,))
-
-    def mag(mean_std: tuple[float, float], shape: tuple[int, ...]) -> np.ndarray:
-        x = np.abs(rng.normal(mean_std[0], mean_std[1], shape))
-        return x * k.reshape((n,) + (1,) * (len(shape) - 1))
-
-    sign = lambda shape: rng.choice([-1.0, 1.0], size=shape)  # noqa: E731
-    dq = np.deg2rad(mag(d.joint_angle_deg, (n, 6))) * sign((n, 6))
-    drpy = np.deg2rad(mag(d.base_angle_deg, (n, 3))) * sign((n, 3))
-    heading = rng.uniform(0, 2 * np.pi, n)
-    v = mag(d.velocity_mps, (n,))
-    dv = np.stack([v * np.cos(heading), v * np.sin(heading), np.zeros(n)], axis=1)
-    return dq, drpy, dv
 
 
 @dataclass
@@ -189,15 +167,11 @@ class ComposedController:
         u = np.stack([r.random(PhaseTask.draws()) for r in rngs])
         qpos, qvel, clearance = self.tasks[1].sample_initial(u)
         if self.disturb == "table2":
-            from pipeline.state import quat_to_rpy, rpy_to_quat
-
             ds = self.disturb_scale
             scales = [r.uniform(*ds) if isinstance(ds, tuple | list) else ds for r in rngs]
             parts = [sample_disturbance(r, 1, self.params, k) for r, k in zip(rngs, scales, strict=True)]
             dq, drpy, dv = (np.concatenate([p[j] for p in parts]) for j in range(3))
-            qpos[:, 7:13] += dq
-            qpos[:, 3:7] = rpy_to_quat(quat_to_rpy(qpos[:, 3:7]) + drpy)
-            qvel[:, 0:3] += dv
+            qpos, qvel = apply_disturbance(qpos, qvel, dq, drpy, dv)
         return qpos, qvel, clearance
 
     def _clear(self, ids: np.ndarray) -> None:

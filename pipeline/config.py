@@ -154,6 +154,10 @@ class PhaseConfig:
     end_bonus_angmom_free: float = 0.0  # kg m^2/s
     end_bonus_angmom_full: float = 1.5  # kg m^2/s
     finetune: FinetuneConfig | None = None
+    #: extension (flight; issue 20): r_c scores the foot against the capture point
+    #: CoM_xy + v_CoM,xy sqrt(z_CoM / g) instead of the CoM itself: the foot placed where it stops
+    #: the drift the takeoff carries (a hopper's foot placement), not merely under the CoM
+    capture_point: bool = False
 
 
 @dataclass(frozen=True)
@@ -226,6 +230,21 @@ class TimestepsConfig:
 
 
 @dataclass(frozen=True)
+class SelectConfig:
+    """Keep the best policy on a validation start set (the RL Zoo's practice; issue 20): every
+    ``every`` PPO updates, the deterministic policy of a phase in ``phases`` runs ``episodes``
+    episodes (one per env) from starts of seed ``seed`` (a stream no training or evaluation uses;
+    flight and landing: the chain's hand-overs in the expert's bank); the expert written at the end
+    of a training leg is the one with the highest validation success there. Training itself is
+    unchanged (the validation draws nothing from its generators)."""
+
+    phases: tuple[str, ...] = ()
+    every: int = 20
+    episodes: int = 100
+    seed: int = 4000
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     ppo: PPOConfig
     checkpoint_every: int
@@ -233,6 +252,7 @@ class TrainConfig:
     # a folder with pushoff/, flight/, landing/ experts (e.g. models/release): each expert goes on
     # from that one's weights for its budget (+ fine-tune) instead of starting from scratch
     warm_start: str | None = None
+    select: SelectConfig | None = None
 
 
 @dataclass(frozen=True)
@@ -256,6 +276,19 @@ class RepeatConfig:
             )
         if self.bank_cycles < 1:
             raise ConfigError(f"params.yaml: 'repeat.bank_cycles' must be >= 1, got {self.bank_cycles}")
+
+
+@dataclass(frozen=True)
+class RobustConfig:
+    """Robust experts (issue 20; extension): the push-off trains from crouches with Table 2 errors x
+    U(0, ``scale_max``) (``pipeline.disturbance``), so the flight's bank holds the takeoffs of
+    disturbed starts and the landing's the touchdowns of those flights. 0: the paper's nominal chain."""
+
+    scale_max: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.scale_max < 0:
+            raise ConfigError(f"params.yaml: 'robust.scale_max' must be >= 0, got {self.scale_max}")
 
 
 @dataclass(frozen=True)
@@ -426,6 +459,7 @@ class Params:
     report: ReportConfig
     repeat: RepeatConfig | None = None
     eval_experts: EvalExpertsConfig | None = None
+    robust: RobustConfig | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:

@@ -223,7 +223,7 @@ def train_bc(
             opt.zero_grad()
             loss.backward()
             opt.step()
-            total += float(loss) * len(xb)
+            total += loss.item() * len(xb)
             count += len(xb)
         policy.eval()
         vl = val_losses()

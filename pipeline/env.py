@@ -112,6 +112,7 @@ class PhaseCore:
         episodes depend on its seed alone), grounded once, ready to write on reset."""
         u = self._rngs[i].random((INIT_BANK, PhaseTask.draws()))
         qpos, qvel, clearance = self.task.sample_initial(u)
+        qpos, qvel = self.task.disturb(self._rngs[i], u, qpos, qvel)  # robust.scale_max (0: as is)
         if self.task.cfg.init.joint_vel_noise_keeps_angmom:  # at the joint angles make_rows will write
             qvel = self.sim.cancel_angmom(self.sim.clip_joints(qpos), qvel, self.task.joint_vel_noise(u))
         rows = self.sim.make_rows(qpos, qvel, clearance, min_foot_clearance=self.task.min_foot_clearance)

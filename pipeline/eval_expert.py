@@ -70,12 +70,12 @@ def evaluate_expert(
         raise JumpError(f"{model} holds a {expert.phase} expert, not a {phase} one")
     out = {"phase": phase, "model": str(model), "episodes": episodes, "seed": seed}
     bank = load_bank(model) if phase in PREVIOUS_PHASE else None
-    out.update(_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
+    out.update(phase_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
     if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
-        out["chain"] = _figures(phase, expert, params, episodes, seed, bank.chain_states)
+        out["chain"] = phase_figures(phase, expert, params, episodes, seed, bank.chain_states)
     if phase == "pushoff" and bank_path(model).exists():  # the repeat leg's 3 -> 1 hand-overs
         only_bank = dataclasses.replace(params, repeat=RepeatConfig(1.0, 0, 0))  # every start a hand-over
-        out["chain"] = _figures(phase, expert, only_bank, episodes, seed, load_bank(model).states)
+        out["chain"] = phase_figures(phase, expert, only_bank, episodes, seed, load_bank(model).states)
     return out
 
 
@@ -116,7 +116,7 @@ def summary(r: dict[str, Any]) -> str:
     return f"{r['phase']}: success {r['success_rate']:.2f}{chain}"
 
 
-def _figures(
+def phase_figures(
     phase: str, expert: Expert, params: Params, n: int, seed: int, bank: np.ndarray | None
 ) -> dict[str, Any]:
     """The figures of ``n`` episodes of ``phase`` (one per env) under ``params``, from ``bank``."""

@@ -66,6 +66,7 @@ _HASH_OPTIONAL_PHASE = {
     "end_bonus_angmom_free": 0.0,
     "end_bonus_angmom_full": 1.5,
     "finetune": None,
+    "capture_point": False,
 }
 
 
@@ -87,6 +88,11 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
         spec["warm_start"] = params.train.warm_start
     if repeat:
         spec["repeat"] = asdict(params.repeat) if params.repeat is not None else None
+    sel = params.train.select
+    if sel is not None and phase in sel.phases:  # only when on: the expert is another one
+        spec["select"] = asdict(sel)
+    if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
+        spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
     blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -146,6 +152,66 @@ class UpdateThreads(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+
+class BestOnValidation(BaseCallback):
+    """Every ``every`` PPO updates (at the end of a rollout, before the update), run the current
+    deterministic policy on ``episodes`` validation episodes of ``phase`` (seed ``seed``, from
+    ``bank``) and keep a copy of the policy and its observation statistics when its success is the
+    best so far (``params.train.select``). Draws nothing from the training generators."""
+
+    def __init__(
+        self, phase: str, params: Params, cfg: Any, bank: np.ndarray | None, heading_frame: bool
+    ) -> None:
+        super().__init__()
+        self.phase, self.params, self.cfg, self.bank = phase, params, cfg, bank
+        self.heading_frame = heading_frame
+        self.updates = 0
+        self.best: dict[str, Any] | None = None
+        self.history: list[list[float]] = []
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        self.updates += 1
+        if self.updates % self.cfg.every == 0:
+            self.check()
+
+    def check(self) -> float:
+        """Score the current policy; keep it if it is the best so far. Returns its success."""
+        import copy
+
+        from pipeline.eval_expert import phase_figures
+
+        venv = self.model.get_env()
+        rms = copy.deepcopy(venv.obs_rms) if isinstance(venv, VecNormalize) and venv.norm_obs else None
+        clip, eps = (venv.clip_obs, venv.epsilon) if isinstance(venv, VecNormalize) else (10.0, 1e-8)
+        meta = {"phase": self.phase, "heading_frame": self.heading_frame}
+        expert = Expert(self.model, rms, clip, eps, meta)
+        r = phase_figures(self.phase, expert, self.params, self.cfg.episodes, self.cfg.seed, self.bank)
+        score = float(r["success_rate"])
+        self.history.append([int(self.num_timesteps), round(score, 4)])
+        if self.best is None or score > self.best["score"]:
+            self.best = {
+                "score": score,
+                "timesteps": int(self.num_timesteps),
+                "policy": copy.deepcopy(self.model.policy.state_dict()),
+                "obs_rms": rms,
+            }
+        return score
+
+    def restore(self) -> dict[str, Any] | None:
+        """Put the best policy (and its observation statistics) back into the model; returns what
+        was selected (for the expert's meta), or None when nothing was scored."""
+        if self.best is None:
+            return None
+        self.model.policy.load_state_dict(self.best["policy"])
+        venv = self.model.get_env()
+        if self.best["obs_rms"] is not None:
+            venv.obs_rms = self.best["obs_rms"]
+        return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
+                "validation": self.history, "episodes": self.cfg.episodes, "seed": self.cfg.seed}  # fmt: skip
 
 
 class CurveLogger(BaseCallback):
@@ -417,11 +483,12 @@ def train_expert(
         raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
     if finetune_timesteps < 0:
         raise JumpError(f"fine-tune timesteps must be >= 0, got {finetune_timesteps}")
-    bank = None
+    bank = val = None
     if phase in PREVIOUS_PHASE:
         made = make_bank(phase, params, upstream)
         made.save(Path(out_dir))
         bank = made.states
+        val = made.chain_states if made.chain_states is not None else made.states
     args = (resume, num_envs, progress, bank)
     if params.train.warm_start:  # one leg from the given expert, with the fine-tune settings if any
         src = Path(params.train.warm_start) / phase
@@ -431,15 +498,15 @@ def train_expert(
         total = done + total_timesteps + finetune_timesteps
         if progress is not None:  # this run's steps, not the warm-start expert's counter
             args = (resume, num_envs, lambda steps, row: progress(steps - done, row), bank)
-        return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src)
+        return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src, val_bank=val)
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
-        return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None)
+        return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None, val_bank=val)
     base, base_dir = params.base_leg(phase), out_dir / "base"
     if not (resume and _complete(base_dir, base, phase, total_timesteps)):
-        _train_leg(phase, base, base_dir, total_timesteps, seed, *args, None)
+        _train_leg(phase, base, base_dir, total_timesteps, seed, *args, None, val_bank=val)
     total = total_timesteps + finetune_timesteps
     leg = params.finetune_leg(phase)
-    return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir)
+    return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir, val_bank=val)
 
 
 def train_pushoff_repeat(
@@ -488,6 +555,7 @@ def _train_leg(
     init_from: Path | None,
     *,
     repeat: bool = False,
+    val_bank: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
@@ -544,10 +612,17 @@ def _train_leg(
         progress=progress,
     )
     remaining = total_timesteps - done
+    sel = params.train.select
+    best = None
+    if sel is not None and phase in sel.phases:
+        vb = val_bank if val_bank is not None else start_bank
+        best = BestOnValidation(phase, params, sel, vb, params.phase(phase).heading_frame)
     if remaining > 0:
-        model.learn(
-            remaining, callback=[cb, UpdateThreads(ppo.update_threads)], reset_num_timesteps=done == 0
-        )
+        cbs = [cb, *([best] if best else []), UpdateThreads(ppo.update_threads)]  # scored on 1 thread
+        model.learn(remaining, callback=cbs, reset_num_timesteps=done == 0)
+    if best is not None:
+        best.check()  # the last policy competes too
+        meta["selected"] = best.restore()
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
 

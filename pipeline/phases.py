@@ -79,6 +79,9 @@ class PhaseTask:
         self.min_foot_clearance = (
             params.transitions.takeoff_foot_clearance if self.phase == "flight" else None
         )
+        #: push-off crouches get Table 2 errors x U(0, this) (``robust``; 0: none)
+        rob = params.robust
+        self.robust_scale_max = rob.scale_max if (rob is not None and phase == "pushoff") else 0.0
         self._joint_offset = np.asarray(self.cfg.init.joint_offset)
         self._joint_vel_offset = np.asarray(self.cfg.init.joint_vel_offset)
 
@@ -126,6 +129,31 @@ class PhaseTask:
             np.where(use[:, None], v_b, v_c),
             np.where(use, grounded, c_c),
         )
+
+    def from_bank(self, u: np.ndarray) -> np.ndarray:
+        """(n,) which of the starts drawn by :meth:`sample_initial` from ``u`` are bank states."""
+        if self.bank is None or self.bank_fraction <= 0.0:
+            return np.zeros(len(u), bool)
+        return u[:, 0] < self.bank_fraction if self.phase == "pushoff" else np.ones(len(u), bool)
+
+    def disturb(
+        self, rng: np.random.Generator, u: np.ndarray, qpos: np.ndarray, qvel: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The ``robust`` errors on the crouch starts among (qpos, qvel) (drawn from ``u``): Table 2
+        x U(0, ``robust_scale_max``), drawn from ``rng`` after ``u``; bank starts keep theirs.
+        Unchanged (and nothing drawn) when ``robust_scale_max`` is 0."""
+        if self.robust_scale_max <= 0.0:
+            return qpos, qvel
+        from pipeline.disturbance import apply_disturbance, sample_disturbance
+
+        n = len(u)
+        k = rng.uniform(0.0, self.robust_scale_max, n)
+        k[self.from_bank(u)] = 0.0
+        dq, drpy, dv = sample_disturbance(rng, n, self.params, k)
+        m = k > 0  # the others stay bit for bit (the Euler round trip of the base angles is not exact)
+        qpos, qvel = qpos.copy(), qvel.copy()
+        qpos[m], qvel[m] = apply_disturbance(qpos[m], qvel[m], dq[m], drpy[m], dv[m])
+        return qpos, qvel
 
     def _crouch(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The phase's own start (squat pose + offsets + noise) from the scaled draws x (n, 24)."""

@@ -13,7 +13,9 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
 * ``r_p = exp(-w_p (sum_i |theta_d,i - theta_i|^2 + k_rp (roll^2 + pitch^2)))`` -- posture; roll and
   pitch join with weight ``k_rp = posture_roll_pitch`` (extension; the paper's text: keep the upper
   body upright; 0 gives the paper's joint-only sum);
-* ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot;
+* ``r_c = exp(-w_c |p_CoM,xy - p_foot,xy|^2)`` -- CoM over the foot; with ``capture_point``
+  (extension, flight) the foot is scored against the capture point p_CoM,xy + v_CoM,xy sqrt(z_CoM / g)
+  (:meth:`Kinematics.capture_foot_xy`), where a foot placed at touchdown stops the drift;
 * ``r_a = exp(-w_a |a_t - a_t-1|^2)`` -- action smoothness;
 * ``r_w = exp(-w_w (|L|^2 + k_z L_z^2 + k_dq sum_i dq_i^2))`` -- extension, "calm": the robot's
   angular momentum L about its CoM (MuJoCo ``subtreeangmom``, world frame), its vertical part again
@@ -54,6 +56,15 @@ class Kinematics:
     def com_foot_xy(self) -> np.ndarray:
         """Horizontal offset of the CoM from the foot site, (N, 2) m (r_c's error)."""
         return self.com[:, :2] - self.foot[:, :2]
+
+    def capture_foot_xy(self) -> np.ndarray:
+        """Horizontal offset of the capture point p_CoM + v_CoM sqrt(z_CoM / g) from the foot site,
+        (N, 2) m (r_c's error with ``capture_point``; the base's velocity is not known here, so the
+        CoM's is required)."""
+        if self.com_vel is None:
+            raise ValueError("capture_foot_xy needs the CoM velocity (Kinematics.com_vel)")
+        t = np.sqrt(np.maximum(self.com[:, 2], 0.0) / GRAVITY)
+        return self.com[:, :2] + self.com_vel[:, :2] * t[:, None] - self.foot[:, :2]
 
 
 def ballistic_apex(state: np.ndarray, com_vz: np.ndarray | None = None) -> np.ndarray:
@@ -98,7 +109,7 @@ def reward_terms(
     p_err = np.einsum("ij,ij->i", dq, dq)
     if cfg.posture_roll_pitch:
         p_err += cfg.posture_roll_pitch * (state[:, S.ROLL] ** 2 + state[:, S.PITCH] ** 2)
-    dc = kin.com_foot_xy()
+    dc = kin.capture_foot_xy() if cfg.capture_point else kin.com_foot_xy()
     da = action - prev_action
     c_err = np.einsum("ij,ij->i", dc, dc)
     a_err = np.einsum("ij,ij->i", da, da)

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline.composed import ComposedController, sample_disturbance
+from pipeline.composed import ComposedController
+from pipeline.disturbance import sample_disturbance
 from pipeline.harvest import load_experts
 from tests.conftest import RELEASE, ROOT
 

@@ -248,3 +248,25 @@ def test_a_warm_started_progress_counts_this_runs_steps(tmp_path):
     assert seen and seen[-1] == 1280 and all(0 < s <= 1280 for s in seen)
     released = json.loads((RELEASE / "pushoff" / "meta.json").read_text())["timesteps"]
     assert meta["timesteps"] == released + 1280
+
+
+def test_select_keeps_the_best_validation_policy(tmp_path):
+    """``train.select``: the expert written is the policy with the best validation success among
+    those scored, and scoring the written expert again gives that success (same starts)."""
+    import dataclasses
+
+    from pipeline.config import SelectConfig, load_params
+    from pipeline.eval_expert import phase_figures
+    from pipeline.experts import train_expert
+
+    p = load_params(ROOT / "params.yaml")
+    sel = SelectConfig(phases=("pushoff",), every=1, episodes=12, seed=4000)
+    p = dataclasses.replace(p, train=dataclasses.replace(p.train, select=sel))
+    meta = train_expert("pushoff", p, tmp_path / "pushoff", total_timesteps=2560, finetune_timesteps=0,
+                        seed=4, num_envs=10)  # fmt: skip
+    chosen = meta["selected"]
+    scores = [s for _, s in chosen["validation"]]
+    assert len(scores) == 4 + 1  # every update, and the last policy
+    assert chosen["validation_success"] == max(scores)
+    again = phase_figures("pushoff", load_expert(tmp_path / "pushoff"), p, 12, 4000, None)
+    assert again["success_rate"] == chosen["validation_success"]

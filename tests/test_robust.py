@@ -1,0 +1,62 @@
+"""``robust.scale_max``: the push-off's crouch starts carry Table 2 errors x U(0, scale_max); at 0
+the starts are exactly the nominal ones (the paper's chain, and every expert trained before)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pipeline.config import RobustConfig, load_params
+from pipeline.env import PhaseCore
+from tests.conftest import ROOT
+
+
+def starts(params, phase="pushoff", n=40, seed=3, bank=None):
+    core = PhaseCore(phase, num_envs=n, params=params, seed=seed, start_bank=bank)
+    return np.concatenate([core.reset() for _ in range(3)])
+
+
+@pytest.fixture(scope="module")
+def base():
+    return load_params(ROOT / "params.yaml")
+
+
+def with_scale(p, k):
+    return dataclasses.replace(p, robust=RobustConfig(scale_max=k))
+
+
+def test_scale_zero_is_the_nominal_chain(base):
+    nominal = starts(dataclasses.replace(base, robust=None))
+    np.testing.assert_array_equal(starts(with_scale(base, 0.0)), nominal)
+
+
+def test_robust_crouches_carry_table2_sized_errors(base):
+    nominal = starts(with_scale(base, 0.0))
+    robust = starts(with_scale(base, 1.5))
+    d = robust - nominal
+    v = np.hypot(d[:, 1], d[:, 2])  # the horizontal velocity error
+    assert 0.1 < v.mean() < 0.7  # |N(0.46, 0.41)| x U(0, 1.5): about 0.4 m/s
+    assert np.abs(d[:, 4:6]).max() > np.deg2rad(1.0)  # roll / pitch errors
+    assert not np.allclose(d[:, 10:16], 0)  # joint errors
+
+
+def test_the_chain_handovers_keep_their_states(base):
+    """Push-off starts drawn from the 3 -> 1 hand-over bank are not disturbed (the landing made them)."""
+    rng = np.random.default_rng(0)
+    bank = np.tile(starts(with_scale(base, 0.0), n=10)[:1], (8, 1)) + rng.normal(0, 1e-3, (8, 22))
+    params = dataclasses.replace(
+        with_scale(base, 1.5), repeat=dataclasses.replace(base.repeat, chain_fraction=1.0)
+    )
+    a = starts(params, bank=bank)
+    b = starts(dataclasses.replace(params, robust=RobustConfig(0.0)), bank=bank)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_a_negative_scale_is_refused(base):
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["robust"] = {"scale_max": -1.0}
+    with pytest.raises(ConfigError, match="robust.scale_max"):
+        parse_params(raw)
