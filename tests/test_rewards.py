@@ -93,3 +93,28 @@ def test_perfect_state_scores_one(params):
     terms = reward_terms(cfg, s, kin, np.zeros((1, 6)), np.zeros((1, 6)))
     for k, v in terms.items():
         assert v[0] == pytest.approx(1.0), k
+
+
+def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
+    """``capture_point`` (flight): r_c is 1 with the foot at CoM + v sqrt(z / g), not under the CoM."""
+    import dataclasses
+
+    import numpy as np
+
+    from pipeline.rewards import Kinematics, reward_terms
+    from pipeline.robot import GRAVITY
+
+    cfg = dataclasses.replace(params.phase("flight"), capture_point=True)
+    ahead = 0.8 * np.sqrt(1.0 / GRAVITY)  # 0.8 m/s forward, CoM 1 m up
+    kin = Kinematics(
+        top=np.array([[0.0, 0.0, 1.7], [0.0, 0.0, 1.7]]),
+        foot=np.array([[ahead, 0.0, 0.1], [0.0, 0.0, 0.1]]),  # placed ahead / under the CoM
+        com=np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]),
+        angmom=np.zeros((2, 3)),
+        com_vel=np.array([[0.8, 0.0, -1.0], [0.8, 0.0, -1.0]]),
+    )
+    s, a = np.zeros((2, 22)), np.zeros((2, 6))
+    rc = reward_terms(cfg, s, kin, a, a)["c"]
+    assert rc[0] == pytest.approx(1.0) and rc[1] == pytest.approx(np.exp(-cfg.omega["c"] * ahead**2))
+    plain = reward_terms(params.phase("flight"), s, kin, a, a)["c"]
+    assert plain[1] == pytest.approx(1.0) and plain[0] < 1.0  # the paper's r_c: CoM over the foot
