@@ -23,6 +23,7 @@ from collections.abc import Callable
 
 import mujoco
 import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
 
 from pipeline.config import Params
 from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
@@ -209,28 +210,36 @@ def run_env_bench(
     }
 
 
-class _RolloutClock:
+class _RolloutClock(BaseCallback):
     """SB3 callback: wall time spent collecting rollouts (the rest of ``learn`` is the update)."""
 
-    def __new__(cls):  # built lazily: SB3 is imported only by the PPO benchmarks
-        from stable_baselines3.common.callbacks import BaseCallback
+    def __init__(self) -> None:
+        super().__init__()
+        self.rollout_s = 0.0
+        self._t = 0.0
 
-        class Clock(BaseCallback):
-            def __init__(self) -> None:
-                super().__init__()
-                self.rollout_s = 0.0
-                self._t = 0.0
+    def _on_rollout_start(self) -> None:
+        self._t = time.perf_counter()
 
-            def _on_rollout_start(self) -> None:
-                self._t = time.perf_counter()
+    def _on_rollout_end(self) -> None:
+        self.rollout_s += time.perf_counter() - self._t
 
-            def _on_rollout_end(self) -> None:
-                self.rollout_s += time.perf_counter() - self._t
+    def _on_step(self) -> bool:
+        return True
 
-            def _on_step(self) -> bool:
-                return True
 
-        return Clock()
+def _best_pair(ours: Callable[[], dict], previous: Callable[[], dict], say: Callable[[str], None],
+               what: str) -> tuple[dict, dict, float]:  # fmt: skip
+    """Two alternating repeats of ``ours`` and ``previous`` (the machine's noise hits both alike):
+    the faster of each, and the best env-alone figure of all four runs."""
+    a, b = [], []
+    for _ in range(2):
+        say(f"{what}, the project's settings")
+        a.append(ours())
+        say(f"{what}, the previous settings (1 update thread, argument checks)")
+        b.append(previous())
+    fast = lambda rs: max(rs, key=lambda r: r["env_steps_per_s"])  # noqa: E731
+    return fast(a), fast(b), max(r["env_alone_steps_per_s"] for r in a + b)
 
 
 def _learn_timed(model, steps: int, update_threads: int, validate: bool) -> tuple[float, float]:
@@ -354,16 +363,14 @@ def run_ppo_bench(
     ``controller`` (experts folder), the same for the corrector's RL env. The best of two
     alternating repeats of ours and ``previous`` is kept: the machine's noise hits both alike."""
     say = progress or (lambda _msg: None)
-    ours, prev = [], []
-    for _ in range(2):
-        say("PPO, the project's settings")
-        ours.append(ppo_throughput(params, phase=phase, updates=updates, seed=seed))
-        say("PPO, the previous settings (1 update thread, argument checks)")
-        prev.append(ppo_throughput(params, phase=phase, updates=updates, seed=seed, update_threads=1,
-                                   validate=True))  # fmt: skip
-    best = max(ours, key=lambda r: r["env_steps_per_s"])
-    before = max(prev, key=lambda r: r["env_steps_per_s"])
-    env_sps = max(r["env_alone_steps_per_s"] for r in ours + prev)
+    best, before, env_sps = _best_pair(
+        lambda: ppo_throughput(params, phase=phase, updates=updates, seed=seed),
+        lambda: ppo_throughput(
+            params, phase=phase, updates=updates, seed=seed, update_threads=1, validate=True
+        ),
+        say,
+        "PPO",
+    )
     say("PPO, SB3's default minibatch 64 / 10 epochs")
     ref = ppo_throughput(params, phase=phase, updates=max(1, updates // 2), seed=seed, batch_size=64,
                          n_epochs=10, update_threads=1, validate=True)  # fmt: skip
@@ -382,17 +389,12 @@ def run_ppo_bench(
         "ratio_vs_sb3_default_minibatch": best["env_steps_per_s"] / ref["env_steps_per_s"],
     }
     if controller:
-        c_ours, c_prev = [], []
-        for _ in range(2):
-            say("corrector RL, the project's settings")
-            c_ours.append(corrector_throughput(params, controller, seed=seed))
-            say("corrector RL, the previous settings")
-            c_prev.append(
-                corrector_throughput(params, controller, seed=seed, update_threads=1, validate=True)
-            )
-        cb = max(c_ours, key=lambda r: r["env_steps_per_s"])
-        cp = max(c_prev, key=lambda r: r["env_steps_per_s"])
-        c_env = max(r["env_alone_steps_per_s"] for r in c_ours + c_prev)
+        cb, cp, c_env = _best_pair(
+            lambda: corrector_throughput(params, controller, seed=seed),
+            lambda: corrector_throughput(params, controller, seed=seed, update_threads=1, validate=True),
+            say,
+            "corrector RL",
+        )
         out.update(
             corrector_env_alone_steps_per_s=c_env,
             corrector_ppo_env_steps_per_s=cb["env_steps_per_s"],

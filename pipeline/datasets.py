@@ -273,11 +273,7 @@ def _first_non_finite(f: Path, table, ep_idx: np.ndarray) -> str | None:
         if not pa.types.is_floating(_arrow_leaf(col.type)):
             continue
         values = col.combine_chunks()
-        while (
-            pa.types.is_list(values.type)
-            or pa.types.is_fixed_size_list(values.type)
-            or pa.types.is_large_list(values.type)
-        ):
+        while _arrow_shape(values.type):  # list levels, down to the numbers
             values = values.flatten()
         x = values.to_numpy(zero_copy_only=False).reshape(table.num_rows, -1)
         bad = ~np.isfinite(x).all(axis=1)

@@ -35,6 +35,7 @@ import numpy as np
 
 from pipeline import state as S
 from pipeline.config import Params, check_phase
+from pipeline.disturbance import apply_disturbance, sample_disturbance
 from pipeline.errors import ConfigError
 from pipeline.robot import squat_pose
 from pipeline.state import rpy_to_quat
@@ -117,7 +118,7 @@ class PhaseTask:
         if self.phase != "pushoff":  # hand-overs in the air: exact, no grounding
             return self._from_bank(u, self._lo + u * self._span)
         # push-off: u[:, 0] picks the source and, rescaled, the bank row or the squat depth
-        use = u[:, 0] < f
+        use = self.from_bank(u)
         u = u.copy()
         u[:, 0] = np.where(use, u[:, 0] / f, (u[:, 0] - f) / max(1.0 - f, 1e-12))
         x = self._lo + u * self._span
@@ -144,8 +145,6 @@ class PhaseTask:
         Unchanged (and nothing drawn) when ``robust_scale_max`` is 0."""
         if self.robust_scale_max <= 0.0:
             return qpos, qvel
-        from pipeline.disturbance import apply_disturbance, sample_disturbance
-
         n = len(u)
         k = rng.uniform(0.0, self.robust_scale_max, n)
         k[self.from_bank(u)] = 0.0
