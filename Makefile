@@ -26,8 +26,10 @@ repro: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check pipeline stages tests bench
+	$(BIN)/lint-imports
 	PATH=$(CURDIR)/$(BIN):$$PATH $(BIN)/python -m pytest -q
 
 lint: $(STAMP)
 	$(BIN)/ruff check pipeline stages tests bench
+	$(BIN)/lint-imports
 	$(BIN)/ruff format --check pipeline stages tests bench

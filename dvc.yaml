@@ -2,31 +2,21 @@ stages:
   bench_env:
     cmd: python -m stages.bench_env
     deps:
-      - pipeline/bench.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/assets/onelegjump.xml
       - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/composed.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/bench.py
       - pipeline/config.py
-      - pipeline/corrector.py
-      - pipeline/corrector_env.py
-      - pipeline/corrector_train.py
-      - pipeline/datasets.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/envs
       - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/io.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/state.py
-      - pipeline/transitions.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/bench_env.py
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - env
       - bench
@@ -37,32 +27,22 @@ stages:
   bench_ppo:
     cmd: python -m stages.bench_ppo
     deps:
-      - pipeline/bench.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/experts.py
-      - pipeline/corrector_env.py
-      - pipeline/corrector_train.py
-      - pipeline/corrector.py
-      - pipeline/composed.py
-      - models/release
       - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/datasets.py
-      - pipeline/errors.py
-      - pipeline/harvest.py
-      - pipeline/io.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/state.py
-      - pipeline/transitions.py
-      - stages/bench_ppo.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
+      - pipeline/bench.py
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/bench_ppo.py
+      - models/release
     params:
       - env
       - train.ppo
@@ -76,23 +56,18 @@ stages:
   train_pushoff_crouch:
     cmd: python -m stages.train_expert pushoff pushoff_crouch
     deps:
-      - stages/train_expert.py
-      - pipeline/experts.py
-      - pipeline/banks.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
       - pipeline/__init__.py
-      - pipeline/composed.py
+      - pipeline/assets/onelegjump.xml
       - pipeline/config.py
+      - pipeline/control
+      - pipeline/envs
       - pipeline/errors.py
-      - pipeline/robot.py
-      - pipeline/transitions.py
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/train_expert.py
     params:
       - robust
       - disturbance
@@ -101,6 +76,8 @@ stages:
       - env
       - phases.pushoff
       - phases.success
+      - transitions.takeoff_foot_clearance
+      - transitions.takeoff_min_vz
       - train
     outs:
       - models/experts/pushoff_crouch
@@ -113,24 +90,19 @@ stages:
   train_flight:
     cmd: python -m stages.train_expert flight
     deps:
-      - stages/train_expert.py
-      - pipeline/experts.py
-      - pipeline/banks.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - models/experts/pushoff_crouch
       - pipeline/__init__.py
-      - pipeline/composed.py
+      - pipeline/assets/onelegjump.xml
       - pipeline/config.py
+      - pipeline/control
+      - pipeline/envs
       - pipeline/errors.py
-      - pipeline/robot.py
-      - pipeline/transitions.py
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/train_expert.py
+      - models/experts/pushoff_crouch
     params:
       - robust
       - disturbance
@@ -139,6 +111,8 @@ stages:
       - env
       - phases.flight
       - phases.success
+      - transitions.takeoff_foot_clearance
+      - transitions.takeoff_min_vz
       - train
       - phases.pushoff
     outs:
@@ -152,24 +126,19 @@ stages:
   train_landing:
     cmd: python -m stages.train_expert landing
     deps:
-      - stages/train_expert.py
-      - pipeline/experts.py
-      - pipeline/banks.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - models/experts/flight
       - pipeline/__init__.py
-      - pipeline/composed.py
+      - pipeline/assets/onelegjump.xml
       - pipeline/config.py
+      - pipeline/control
+      - pipeline/envs
       - pipeline/errors.py
-      - pipeline/robot.py
-      - pipeline/transitions.py
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/train_expert.py
+      - models/experts/flight
     params:
       - seed
       - profile
@@ -179,6 +148,7 @@ stages:
       - train
       - phases.flight
       - transitions.landing_prep_height
+      - transitions.takeoff_foot_clearance
     outs:
       - models/experts/landing
     plots:
@@ -190,28 +160,23 @@ stages:
   train_pushoff:
     cmd: python -m stages.train_pushoff
     deps:
-      - stages/train_pushoff.py
-      - stages/train_expert.py
-      - pipeline/experts.py
-      - pipeline/banks.py
-      - pipeline/composed.py
-      - pipeline/transitions.py
-      - pipeline/env.py
-      - pipeline/sim.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/state.py
+      - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/__init__.py
+      - stages/train_expert.py
+      - stages/train_pushoff.py
       - models/experts/pushoff_crouch
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/config.py
-      - pipeline/errors.py
-      - pipeline/robot.py
-      - stages/__init__.py
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - robust
       - disturbance
@@ -233,32 +198,27 @@ stages:
   eval_experts:
     cmd: python -m stages.eval_experts
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/eval_experts.py
-      - pipeline/eval_expert.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/composed.py
-      - pipeline/config.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/io.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/transitions.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
     params:
       - robust
       - disturbance
       - seed
       - phases
+      - env
+      - transitions
       - repeat
       - eval_experts
     metrics:
@@ -268,29 +228,20 @@ stages:
   harvest:
     cmd: python -m stages.harvest
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/data
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/harvest.py
-      - pipeline/harvest.py
-      - pipeline/composed.py
-      - pipeline/transitions.py
-      - pipeline/datasets.py
-      - pipeline/keys.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - seed
       - profile
@@ -305,30 +256,21 @@ stages:
   search_teacher:
     cmd: python -m stages.search_teacher
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/search_teacher.py
-      - pipeline/search_teacher.py
-      - pipeline/composed.py
-      - pipeline/transitions.py
-      - pipeline/datasets.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - profile
       - env
@@ -344,34 +286,25 @@ stages:
   train_corrector_bc:
     cmd: python -m stages.train_corrector_bc
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/train_corrector_bc.py
-      - pipeline/corrector.py
-      - pipeline/corrector_train.py
-      - pipeline/corrector_env.py
-      - pipeline/composed.py
       - data/transitions
       - data/search
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/datasets.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/transitions.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - seed
       - profile
@@ -392,33 +325,24 @@ stages:
   train_corrector_rl:
     cmd: python -m stages.train_corrector_rl
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/train_corrector_rl.py
-      - pipeline/corrector.py
-      - pipeline/corrector_train.py
-      - pipeline/corrector_env.py
-      - pipeline/composed.py
-      - pipeline/transitions.py
-      - pipeline/rewards.py
       - models/corrector/bc
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/datasets.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - profile
       - env
@@ -437,35 +361,25 @@ stages:
   evaluate:
     cmd: python -m stages.evaluate
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/errors.py
+      - pipeline/evaluation
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/evaluate.py
-      - pipeline/evaluate.py
-      - pipeline/search_teacher.py
-      - pipeline/composed.py
-      - pipeline/corrector.py
-      - pipeline/transitions.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/datasets.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/io.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - env
       - phases
@@ -482,35 +396,25 @@ stages:
   sweep:
     cmd: python -m stages.evaluate sweep
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/errors.py
+      - pipeline/evaluation
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/evaluate.py
-      - pipeline/evaluate.py
-      - pipeline/search_teacher.py
-      - pipeline/composed.py
-      - pipeline/corrector.py
-      - pipeline/transitions.py
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/config.py
-      - pipeline/datasets.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/io.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
-      - pipeline/eval_expert.py
     params:
       - env
       - phases
@@ -528,10 +432,22 @@ stages:
   report:
     cmd: python -m stages.report
     deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config.py
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/evaluation
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/reporting
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
       - stages/report.py
-      - pipeline/report.py
-      - pipeline/render.py
-      - pipeline/evaluate.py
       - reports/metrics.json
       - reports/sweep.json
       - reports/experts.json
@@ -540,28 +456,6 @@ stages:
       - models/experts/landing
       - models/corrector/bc
       - models/corrector/rl
-      - pipeline/__init__.py
-      - pipeline/banks.py
-      - pipeline/composed.py
-      - pipeline/config.py
-      - pipeline/corrector.py
-      - pipeline/datasets.py
-      - pipeline/env.py
-      - pipeline/errors.py
-      - pipeline/eval_expert.py
-      - pipeline/experts.py
-      - pipeline/harvest.py
-      - pipeline/keys.py
-      - pipeline/phases.py
-      - pipeline/release.py
-      - pipeline/rewards.py
-      - pipeline/robot.py
-      - pipeline/search_teacher.py
-      - pipeline/sim.py
-      - pipeline/state.py
-      - pipeline/transitions.py
-      - pipeline/assets/onelegjump.xml
-      - pipeline/disturbance.py
     params:
       - env
       - phases

@@ -169,7 +169,7 @@ train:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}
     full: {pushoff: 3000000, flight: 4000000, landing: 12000000}
 
-# Transition manager (paper Eq. 6, read as guards; see pipeline/transitions.py) and windows.
+# Transition manager (paper Eq. 6, read as guards; see pipeline/task/transitions.py) and windows.
 transitions:
   takeoff_foot_clearance: 0.015  # 1->2: lowest foot corner above this (m) ...
   takeoff_min_vz: 0.0            # ... while the base moves up (m/s)
@@ -182,7 +182,7 @@ transitions:
   # first push-off has its t31 window like every later one: where Table 2's start errors can be met
   start_window: true
 
-# Repeated jumping (extension; pipeline/banks.py make_chain_bank, DVC stage train_pushoff): the
+# Repeated jumping (extension; pipeline/experts/banks.py make_chain_bank, DVC stage train_pushoff): the
 # push-off expert trained from crouches (models/experts/pushoff_crouch, which the flight starts from)
 # goes on with its fine-tune settings, a chain_fraction of its starts being the chain's 3 -> 1
 # hand-overs (the landing expert's states when the settle guard fires), the rest its crouches.
@@ -192,7 +192,7 @@ repeat:
   timesteps_smoke: 6400
   timesteps_full: 1500000
 
-# Robust experts (issue 20; extension, pipeline/disturbance.py): the push-off trains from crouches with
+# Robust experts (issue 20; extension, pipeline/task/disturbance.py): the push-off trains from crouches with
 # Table 2 errors x U(0, scale_max) (its 3 -> 1 hand-over starts stay as they are); the flight's bank
 # holds those takeoffs and the landing's those flights' touchdowns. 0: the paper's nominal chain.
 robust:
@@ -216,7 +216,7 @@ harvest:
   windows_smoke: 10
   windows_full: 100       # paper: 100 windows -> 2,000 / 5,000 / 10,000 frames
 
-# The skill-transition corrector (paper Fig. 4, Eq. 4-5, 8-9; pipeline/corrector.py).
+# The skill-transition corrector (paper Fig. 4, Eq. 4-5, 8-9; pipeline/corrector/net.py).
 corrector:
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
     ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md

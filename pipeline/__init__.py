@@ -12,6 +12,6 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering (jump report); r
 import gymnasium as _gym  # noqa: E402
 
 if "OneLegJump-v0" not in _gym.registry:
-    _gym.register(id="OneLegJump-v0", entry_point="pipeline.env:OneLegJumpEnv")
+    _gym.register(id="OneLegJump-v0", entry_point="pipeline.envs.phase_env:OneLegJumpEnv")
 
 __version__ = "0.1.0"

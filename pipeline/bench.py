@@ -10,7 +10,7 @@ machines here are noisy, absolute steps/s are not.
   depends on the states (a fallen robot has more contacts), so only a replay is like for like.
   For reference, ``mujoco.rollout`` (persistent 2-thread pool) and a fresh ``Batch`` stepping from
   the default pose are reported too (``..._rollout``, ``..._batch``).
-* ``batched_env_steps_per_s``: :class:`pipeline.env.BatchedJumpEnv` (N envs) stepped with seeded
+* ``batched_env_steps_per_s``: :class:`pipeline.envs.phase_env.BatchedJumpEnv` (N envs) stepped with seeded
   random actions, resets, rewards and infos included; ``ratio_vs_raw_2threads`` is its physics
   steps/s (env steps x substeps) over the 2-thread ceiling.
 * ``dummyvec_env_steps_per_s``: N ``OneLegJump-v0`` gymnasium envs in SB3's ``DummyVecEnv``.
@@ -26,8 +26,8 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from pipeline.config import Params
-from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
-from pipeline.robot import load_model
+from pipeline.envs.phase_env import BatchedJumpEnv, OneLegJumpEnv
+from pipeline.robot.model import load_model
 
 REPEATS = 3  # timed repeats of the env run and its replay; the best of each is reported
 ACTION_SCALE = 0.3  # random actions in [-0.3, 0.3]: moves every joint without instant falls
@@ -247,7 +247,7 @@ def _learn_timed(model, steps: int, update_threads: int, validate: bool) -> tupl
     (env steps/s, share of the wall time in updates). Leaves torch as :func:`configure_torch` sets it."""
     import torch
 
-    from pipeline.experts import UpdateThreads, configure_torch
+    from pipeline.experts.ppo import UpdateThreads, configure_torch
 
     configure_torch()
     torch.distributions.Distribution.set_default_validate_args(validate)
@@ -296,7 +296,8 @@ def ppo_throughput(
         over["update_threads"] = update_threads
     ppo = dataclasses.replace(ppo, **over)
     p = dataclasses.replace(params, train=dataclasses.replace(params.train, ppo=ppo))
-    from pipeline.experts import configure_torch, make_ppo, make_train_env
+    from pipeline.experts.ppo import configure_torch, make_ppo
+    from pipeline.experts.train import make_train_env
 
     configure_torch()
     venv = make_train_env(p, phase, seed)
@@ -328,10 +329,10 @@ def corrector_throughput(
     ``train_rl`` wraps it) alone with random actions, and SB3 PPO on it with the corrector network."""
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from pipeline.corrector_env import CorrectorEnv
-    from pipeline.corrector_train import make_corrector_ppo
-    from pipeline.experts import configure_torch
-    from pipeline.harvest import load_experts
+    from pipeline.corrector.env import CorrectorEnv
+    from pipeline.corrector.train import make_corrector_ppo
+    from pipeline.experts.policy import load_experts
+    from pipeline.experts.ppo import configure_torch
 
     configure_torch()
     rl = params.corrector.rl

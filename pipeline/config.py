@@ -18,12 +18,17 @@ from typing import Any, ClassVar
 import yaml
 
 from pipeline.errors import ConfigError
-from pipeline.transitions import TransitionConfig
 
 PHASES: tuple[str, ...] = ("pushoff", "flight", "landing")
 PHASE_IDS: dict[str, int] = {"pushoff": 1, "flight": 2, "landing": 3}
-REWARD_TERMS: tuple[str, ...] = ("v", "h", "p", "c", "a", "w")
-WINDOW_KEYS: tuple[str, ...] = ("t31", "t12", "t23")
+#: phase id -> name (1 push-off, 2 flight, 3 landing): the folder of each expert in a controller
+PHASE_NAMES: dict[int, str] = {i: n for n, i in PHASE_IDS.items()}
+#: the transitions, named by the phases they join (3 -> 1 landing to push-off, 1 -> 2, 2 -> 3)
+TRANSITIONS: tuple[str, ...] = ("t31", "t12", "t23")
+TRANSITION_PHASES: dict[str, tuple[int, int]] = {"t31": (3, 1), "t12": (1, 2), "t23": (2, 3)}
+#: one jump cycle 1 -> 2 -> 3 -> 1 in the evaluation, s (a cycle takes ~1.4 s): the time a start
+#: bank and the matrix give each cycle
+CYCLE_SECONDS = 6.0
 DEFAULT_PARAMS = Path("params.yaml")
 
 
@@ -257,7 +262,7 @@ class TrainConfig:
 
 @dataclass(frozen=True)
 class RepeatConfig:
-    """Repeated jumping (extension, ``pipeline/banks.py: make_chain_bank``): the push-off expert goes
+    """Repeated jumping (extension, ``pipeline/experts/banks.py: make_chain_bank``): the push-off expert goes
     on from the crouch-trained one (``models/experts/pushoff_crouch``) for ``timesteps_<profile>``
     more steps with its fine-tune settings, a ``chain_fraction`` of its starts drawn from the
     chain's 3 -> 1 hand-overs (the landing expert's states when the settle guard fires, grounded,
@@ -281,7 +286,7 @@ class RepeatConfig:
 @dataclass(frozen=True)
 class RobustConfig:
     """Robust experts (issue 20; extension): the push-off trains from crouches with Table 2 errors x
-    U(0, ``scale_max``) (``pipeline.disturbance``), so the flight's bank holds the takeoffs of
+    U(0, ``scale_max``) (``pipeline.task.disturbance``), so the flight's bank holds the takeoffs of
     disturbed starts and the landing's the touchdowns of those flights. 0: the paper's nominal chain."""
 
     scale_max: float = 0.0
@@ -302,7 +307,7 @@ class DisturbanceConfig:
 
 @dataclass(frozen=True)
 class TeacherConfig:
-    """The BC label (pipeline/corrector.py ``teacher_correction``): a ramp from the outgoing to the
+    """The BC label (pipeline/corrector/net.py ``teacher_correction``): a ramp from the outgoing to the
     incoming expert over the first ``ramp_steps[t]`` steps after each switch (0: no label)."""
 
     ramp_steps: dict[str, float]
@@ -374,7 +379,7 @@ class HarvestConfig:
 
 @dataclass(frozen=True)
 class SearchConfig:
-    """The search-based teacher of the start's window (pipeline/search_teacher.py)."""
+    """The search-based teacher of the start's window (pipeline/corrector/search.py)."""
 
     grid: tuple[float, ...]  # candidate values of j3, j4 in units of max_correction
     starts_smoke: int
@@ -552,13 +557,8 @@ def _convert(tp: Any, value: Any, key: str) -> Any:
     if origin is dict:
         if not isinstance(value, dict):
             raise ConfigError(f"params.yaml: {key!r} must be a mapping, got {value!r}")
-        names = WINDOW_KEYS if key.endswith(("windows", "ramp_steps")) else REWARD_TERMS
-        missing = [t for t in names if t not in value]
-        unknown = [k for k in value if k not in names]
-        if missing or unknown:
-            bad = missing[0] if missing else unknown[0]
-            what = "missing" if missing else "unknown"
-            raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (keys: {names})")
+        if key.endswith(("windows", "ramp_steps")):
+            _check_keys(key, value, TRANSITIONS)
         out = {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
         if key.endswith("windows"):  # a window of no length never closes: the harvest would spin
             bad = [k for k, v in out.items() if v <= 0]
@@ -609,9 +609,34 @@ def _build(cls: Any, raw: Any, prefix: str) -> Any:
     return cls(**kwargs)
 
 
+def _check_keys(key: str, value: dict[str, Any], names: tuple[str, ...]) -> None:
+    missing = [k for k in names if k not in value]
+    unknown = [k for k in value if k not in names]
+    if missing or unknown:
+        bad = missing[0] if missing else unknown[0]
+        what = "missing" if missing else "unknown"
+        raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (keys: {names})")
+
+
+def _check_reward_keys(params: Params) -> None:
+    """Every phase's ``omega`` and ``weights`` name the same reward terms as the push-off's weights
+    (which terms exist is the registry's, :data:`pipeline.task.rewards.TERMS`, checked per phase
+    task)."""
+    names = tuple(params.phases.pushoff.weights)
+    for ph in PHASES:
+        cfg = getattr(params.phases, ph)
+        _check_keys(f"phases.{ph}.omega", cfg.omega, names)
+        _check_keys(f"phases.{ph}.weights", cfg.weights, names)
+    ft = params.phases.pushoff.finetune
+    if ft is not None and ft.omega is not None:
+        _check_keys("phases.pushoff.finetune.omega", ft.omega, names)
+
+
 def parse_params(raw: dict[str, Any]) -> Params:
     """Validate a raw params mapping (as read from YAML) into :class:`Params`."""
-    return _build(Params, raw, "")
+    params = _build(Params, raw, "")
+    _check_reward_keys(params)
+    return params
 
 
 def load_params(path: str | Path = DEFAULT_PARAMS) -> Params:
@@ -632,3 +657,17 @@ def load_params(path: str | Path = DEFAULT_PARAMS) -> Params:
 
 def load_raw(path: str | Path = DEFAULT_PARAMS) -> dict[str, Any]:
     return yaml.safe_load(Path(path).read_text()) or {}
+
+
+@dataclass(frozen=True)
+class TransitionConfig:
+    takeoff_foot_clearance: float
+    takeoff_min_vz: float
+    landing_prep_height: float
+    settle_speed: float
+    settle_min_time: float
+    settle_max_height: float
+    windows: dict[str, float]
+    #: the cycle starts with a 3 -> 1 switch: the robot starts where a landing ends (crouched on its
+    #: foot), so the first push-off opens the t31 window like every later one (s_switch = the start)
+    start_window: bool = False

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from pipeline.config import PHASES, load_params
 from pipeline.errors import ConfigError
-from pipeline.eval_expert import evaluate_expert_seeds, summary
+from pipeline.experts.evaluate import evaluate_expert_seeds, summary
 from pipeline.io import write_json
 
 

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.evaluate import VARIANTS, cell_line, evaluate_matrix, evaluate_sweep
+from pipeline.evaluation.matrix import VARIANTS, cell_line, evaluate_matrix, evaluate_sweep
 from pipeline.io import write_json
 
 RUNS = {"matrix": (evaluate_matrix, "reports/metrics.json"), "sweep": (evaluate_sweep, "reports/sweep.json")}

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.harvest import harvest
+from pipeline.data.harvest import harvest
 
 
 def main(

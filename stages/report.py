@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.report import build_report
+from pipeline.reporting.report import build_report
 
 
 def main(

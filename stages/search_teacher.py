@@ -6,8 +6,8 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.harvest import load_experts
-from pipeline.search_teacher import search_labels, write_search_dataset
+from pipeline.corrector.search import search_labels, write_search_dataset
+from pipeline.experts.policy import load_experts
 
 
 def main(params_path: str = "params.yaml") -> None:

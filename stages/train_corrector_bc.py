@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.corrector_train import dataset_roots, train_bc
-from pipeline.harvest import load_experts
+from pipeline.corrector.train import dataset_roots, train_bc
+from pipeline.experts.policy import load_experts
 
 
 def main(params_path: str = "params.yaml") -> None:

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.corrector_train import train_rl
-from pipeline.harvest import load_experts
+from pipeline.corrector.train import train_rl
+from pipeline.experts.policy import load_experts
 
 
 def main(params_path: str = "params.yaml") -> None:

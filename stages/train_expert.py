@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.config import load_params
-from pipeline.experts import stale_checkpoint, train_expert
+from pipeline.experts.train import stale_checkpoint, train_expert
 
 
 def progress_printer(name: str) -> Any:

@@ -11,7 +11,7 @@ import shutil
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.experts import stale_checkpoint, train_pushoff_repeat
+from pipeline.experts.train import stale_checkpoint, train_pushoff_repeat
 from stages.train_expert import copy_curve, progress_printer
 
 EXPERTS = Path("models/experts")

@@ -69,7 +69,7 @@ def params_file(tmp_path_factory):
 def turned(states: np.ndarray, angle: float) -> np.ndarray:
     """The same physical states (N, 22) seen after turning the world by ``angle`` about the
     vertical: (vx, vy) rotated by ``angle``, yaw increased by it (wrapped to (-pi, pi])."""
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     t = np.array(states, dtype=np.float64)
     c, s = np.cos(angle), np.sin(angle)
@@ -95,3 +95,14 @@ def kill_after_checkpoint(argv, meta, min_timesteps, timeout=120.0):
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     return json.loads(meta.read_text())["timesteps"]
+
+
+TIERS = ("unit", "integration", "e2e")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Every test carries exactly one tier marker (``pytestmark`` of its module)."""
+    for item in items:
+        tiers = [t for t in TIERS if item.get_closest_marker(t)]
+        if len(tiers) != 1:
+            raise pytest.UsageError(f"{item.nodeid}: needs exactly one of the markers {TIERS}, has {tiers}")

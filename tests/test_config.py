@@ -9,6 +9,8 @@ from pipeline.config import load_params, load_raw, parse_params
 from pipeline.errors import ConfigError
 from tests.conftest import ROOT
 
+pytestmark = pytest.mark.unit
+
 
 @pytest.fixture()
 def raw():

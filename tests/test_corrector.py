@@ -11,10 +11,13 @@ import numpy as np
 import pytest
 import yaml
 
-from pipeline.composed import ComposedController
-from pipeline.corrector import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
-from pipeline.harvest import load_experts
+from pipeline.control.composed import ComposedController
+from pipeline.corrector.obs import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
+from pipeline.experts.policy import load_experts
 from tests.conftest import RELEASE, ROOT, kill_after_checkpoint
+
+pytestmark = pytest.mark.integration
+
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -87,7 +90,7 @@ def test_teacher_is_a_short_ramp_after_each_switch(params):
 def test_teacher_with_no_ramp_and_no_search_candidates_is_hard_switching(params):
     """The oracle corrector with every ramp 0 and only the zero candidate adds nothing: exactly the
     hard-switching cycle."""
-    from pipeline.evaluate import evaluate
+    from pipeline.evaluation.matrix import evaluate
 
     c = params.corrector
     zero = dataclasses.replace(
@@ -108,7 +111,7 @@ def test_teacher_with_no_ramp_and_no_search_candidates_is_hard_switching(params)
 def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
     from stable_baselines3 import PPO
 
-    from pipeline.corrector import TransitionFeatures
+    from pipeline.corrector.net import TransitionFeatures
 
     meta = json.loads((bc_dir / "meta.json").read_text())
     assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23", "start"}
@@ -130,7 +133,7 @@ def test_rl_smoke_profile_runs_end_to_end(bc_dir, tmp_path):
 
 
 def test_rl_resumes_after_a_kill_and_moves_the_weights(bc_dir, tmp_path, fast_params):
-    from pipeline.corrector import load_corrector
+    from pipeline.corrector.net import load_corrector
 
     out = tmp_path / "rl"
     cmd = ["train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
@@ -193,8 +196,8 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     least as close over the foot as no correction (the search's argmin, re-run: copies are exact)."""
     import pyarrow.parquet as pq
 
-    from pipeline import keys as K
-    from pipeline.search_teacher import candidates, touchdown_offset
+    from pipeline.corrector.search import candidates, touchdown_offset
+    from pipeline.data import keys as K
 
     root = bc_dir.parent / "search" / "start"
     info = json.loads((root / "search.json").read_text())

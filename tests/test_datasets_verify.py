@@ -12,8 +12,10 @@ import pytest
 from typer.testing import CliRunner
 
 from pipeline.cli import app
-from pipeline.datasets import repo_id
+from pipeline.data.datasets import repo_id
 from tests.conftest import RELEASE, ROOT
+
+pytestmark = pytest.mark.integration
 
 BIN = Path(sys.executable).parent
 WINDOWS = 2

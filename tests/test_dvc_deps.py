@@ -11,6 +11,9 @@ import yaml
 
 from tests.conftest import ROOT
 
+pytestmark = pytest.mark.unit
+
+
 STAGES = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 
 
@@ -76,15 +79,16 @@ def test_stage_deps_cover_its_imports(stage):
 def test_the_robot_is_a_dep_of_every_stage_that_loads_it():
     for stage, spec in STAGES.items():
         files = closure(re.search(r"python -m (stages\.\w+)", spec["cmd"]).group(1))
-        if Path("pipeline/robot.py") in files:
+        if Path("pipeline/robot/model.py") in files:
             assert "pipeline/assets/onelegjump.xml" in spec["deps"] or "pipeline/assets" in spec["deps"], (
                 stage
             )
 
 
 def test_the_check_sees_a_dropped_dep():
-    """The check can fail: without pipeline/sim.py, train_flight's deps miss a module it imports."""
+    """The check can fail: without the folder pipeline/sim, train_flight's deps miss a module it imports."""
     spec = STAGES["train_flight"]
-    deps = [d for d in spec["deps"] if d != "pipeline/sim.py"]
+    assert covered(Path("pipeline/sim/batch.py"), spec["deps"])
+    deps = [d for d in spec["deps"] if d != "pipeline/sim"]
     files = closure(re.search(r"python -m (stages\.\w+)", spec["cmd"]).group(1))
-    assert Path("pipeline/sim.py") in files and not covered(Path("pipeline/sim.py"), deps)
+    assert Path("pipeline/sim/batch.py") in files and not covered(Path("pipeline/sim/batch.py"), deps)

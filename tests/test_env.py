@@ -8,10 +8,12 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 from stable_baselines3.common.vec_env import VecEnv
 
 import pipeline  # noqa: F401  (registers OneLegJump-v0)
-from pipeline.env import BatchedJumpEnv, OneLegJumpEnv
+from pipeline.envs.phase_env import BatchedJumpEnv, OneLegJumpEnv
 from pipeline.errors import JumpError
-from pipeline.phases import PhaseTask
+from pipeline.task.phases import PhaseTask
 from tests.conftest import CHAIN, RELEASE
+
+pytestmark = pytest.mark.integration
 
 PHASES = ["pushoff", "flight", "landing"]
 
@@ -41,7 +43,7 @@ def test_batched_env_is_an_sb3_vecenv(params, phase):
 
 @pytest.mark.parametrize("phase", PHASES)
 def test_initial_states_follow_the_phase(params, phase):
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     env = BatchedJumpEnv(phase, num_envs=20, params=params, seed=0)
     obs = env.reset().astype(np.float64)
@@ -176,7 +178,7 @@ def test_unknown_phase(params):
 def test_pushoff_takeoff_ends_episode_with_bonus(params):
     """A scripted full-torque extension takes off: the episode ends as a success with the
     takeoff bonus, and a lazy policy that never leaves the ground earns less."""
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     def episode(policy):
         env = BatchedJumpEnv("pushoff", num_envs=1, params=params, seed=0)
@@ -190,7 +192,7 @@ def test_pushoff_takeoff_ends_episode_with_bonus(params):
                 return ret, info[0]
         raise AssertionError("episode did not end")
 
-    from pipeline.robot import torque_limits
+    from pipeline.robot.model import torque_limits
 
     gear = torque_limits()
     target = np.array([0, 0, 0, 0, 0, -0.3])
@@ -211,7 +213,7 @@ def test_pushoff_takeoff_ends_episode_with_bonus(params):
 
 def test_landing_hop_rule_and_settle(params):
     """Landing: a hop after touchdown ends the episode unsettled; settled only at the window's end."""
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     task = PhaseTask("landing", params)
     st = np.zeros((3, 22))
@@ -250,7 +252,7 @@ def test_joint_speed_noise_can_keep_the_angular_momentum(params):
     obs0, l0 = starts(0.0, False)
     obs_k, l_k = starts(0.5, True)
     obs_n, l_n = starts(0.5, False)
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     assert np.abs(obs_k[:, S.JOINT_VEL] - obs0[:, S.JOINT_VEL]).max() > 0.2
     np.testing.assert_allclose(l_k, l0, atol=1e-8)
@@ -262,7 +264,7 @@ def test_takeoff_bonus_shrinks_with_angular_momentum(params):
     by at most the cut."""
     import dataclasses
 
-    from pipeline import state as S
+    from pipeline.robot import state as S
 
     def with_pushoff(**kw):
         cfg = dataclasses.replace(params.phase("pushoff"), **kw)
@@ -283,8 +285,9 @@ def test_landing_bank_holds_the_training_and_the_chain_starts(params):
     """The landing bank's ``chain_states`` are the flight expert's hand-overs when it flies from
     exactly the push-off takeoffs (the composed chain); ``states`` when it flies from its own noisy
     training starts (``init.from_expert_noise: true``). The two differ."""
-    from pipeline import state as S
-    from pipeline.banks import handover_params, load_bank
+    from pipeline.envs.bank import load_bank
+    from pipeline.experts.banks import handover_params
+    from pipeline.robot import state as S
 
     bank = load_bank(RELEASE / "landing")
     assert bank.states.shape[1] == bank.chain_states.shape[1] == S.STATE_DIM
@@ -302,7 +305,8 @@ def test_landing_bank_holds_the_training_and_the_chain_starts(params):
 @pytest.mark.parametrize("phase", ["flight", "landing"])
 def test_released_banks_are_what_the_released_upstream_expert_hands_over(params, phase):
     """Provenance: running the released upstream expert again makes the released bank, bit for bit."""
-    from pipeline.banks import PREVIOUS_PHASE, load_bank, make_bank
+    from pipeline.envs.bank import PREVIOUS_PHASE, load_bank
+    from pipeline.experts.banks import make_bank
 
     made = make_bank(phase, params, CHAIN[phase])  # flight: from the crouch-trained push-off
     released = load_bank(RELEASE / phase)
@@ -315,7 +319,8 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 def test_released_pushoff_bank_is_what_the_released_chain_hands_over(params):
     """Provenance of the push-off's bank: the released chain (crouch-trained push-off, flight,
     landing) run again hands over 3 -> 1 in exactly the released states."""
-    from pipeline.banks import load_bank, make_chain_bank
+    from pipeline.envs.bank import load_bank
+    from pipeline.experts.banks import make_chain_bank
 
     made = make_chain_bank(params, RELEASE / "pushoff_crouch", RELEASE / "flight", RELEASE / "landing")
     released = load_bank(RELEASE / "pushoff")

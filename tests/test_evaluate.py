@@ -8,10 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline.composed import ComposedController
-from pipeline.disturbance import sample_disturbance
-from pipeline.harvest import load_experts
+from pipeline.control.composed import ComposedController
+from pipeline.experts.policy import load_experts
+from pipeline.task.disturbance import sample_disturbance
 from tests.conftest import RELEASE, ROOT
+
+pytestmark = pytest.mark.integration
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -36,7 +38,7 @@ def test_evaluate_cell(tmp_path, disturb):
 def test_cycles_survival_apex_and_switch_figures(params):
     """K cycles: survival falls cycle by cycle and ends at the success rate; the first cycle's
     figures are K = 1's; every switch has a posture-rate jump; landing is also against the start."""
-    from pipeline.evaluate import evaluate
+    from pipeline.evaluation.matrix import evaluate
 
     one = evaluate(RELEASE, params, episodes=12, seed=11)
     three = evaluate(RELEASE, params, episodes=12, seed=11, cycles=3)

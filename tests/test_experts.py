@@ -10,8 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline.experts import load_expert
+from pipeline.experts.policy import load_expert
 from tests.conftest import ROOT, kill_after_checkpoint
+
+pytestmark = pytest.mark.integration
+
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -52,8 +55,9 @@ def test_train_smoke_writes_an_expert(smoke_expert):
     rows = curve(smoke_expert / "curve.csv")
     assert len(rows) == 2  # 12800 steps = 2 updates of 100 envs x 64 steps
     assert max(float(r["reward_norm"]) for r in rows) == pytest.approx(1.0)
-    for k in ("reward/v", "reward/h", "reward/p", "reward/c", "reward/a", "success_rate", "ep_len_mean"):
-        assert 0.0 <= float(rows[-1][k]) <= max(1.0, float(rows[-1][k]))
+    for k in ("reward/v", "reward/h", "reward/p", "reward/c", "reward/a", "reward/w", "success_rate"):
+        assert 0.0 <= float(rows[-1][k]) <= 1.0, k  # kernels exp(-omega e^2) and a rate
+    assert 0.0 < float(rows[-1]["ep_len_mean"]) <= 150  # flight.max_steps
 
 
 def test_eval_expert_command(smoke_expert, tmp_path, params_file):
@@ -163,7 +167,7 @@ def test_pushoff_finetune_continues_the_base_expert(tmp_path, params_file):
     it with the fine-tune settings; the step counter and the curve continue, the hash names the
     fine-tune leg, and the weights moved."""
     from pipeline.config import load_params
-    from pipeline.experts import params_hash
+    from pipeline.experts.train import params_hash
 
     out = tmp_path / "pushoff"
     jump("train-expert", "pushoff", "--profile", "smoke", "--out", str(out), "--params", str(params_file))
@@ -194,7 +198,8 @@ def test_update_threads_apply_to_the_update_only_and_runs_repeat():
     from stable_baselines3.common.callbacks import BaseCallback
 
     from pipeline.config import load_params
-    from pipeline.experts import UpdateThreads, configure_torch, make_ppo, make_train_env
+    from pipeline.experts.ppo import UpdateThreads, configure_torch, make_ppo
+    from pipeline.experts.train import make_train_env
 
     p = load_params(ROOT / "params.yaml")
     ppo = dataclasses.replace(p.train.ppo, n_steps=16, batch_size=80, n_epochs=2, update_threads=2)
@@ -237,7 +242,7 @@ def test_a_warm_started_progress_counts_this_runs_steps(tmp_path):
     import dataclasses
 
     from pipeline.config import load_params
-    from pipeline.experts import train_expert
+    from pipeline.experts.train import train_expert
     from tests.conftest import RELEASE
 
     p = load_params(ROOT / "params.yaml")
@@ -256,8 +261,8 @@ def test_select_keeps_the_best_validation_policy(tmp_path):
     import dataclasses
 
     from pipeline.config import SelectConfig, load_params
-    from pipeline.eval_expert import phase_figures
-    from pipeline.experts import train_expert
+    from pipeline.experts.evaluate import phase_figures
+    from pipeline.experts.train import train_expert
 
     p = load_params(ROOT / "params.yaml")
     sel = SelectConfig(phases=("pushoff",), every=1, episodes=12, seed=4000)

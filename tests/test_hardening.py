@@ -16,6 +16,8 @@ from pipeline.errors import ConfigError, JumpError
 from pipeline.io import write_json
 from tests.conftest import RELEASE, ROOT
 
+pytestmark = pytest.mark.integration
+
 
 def invoke(*args: str):
     return CliRunner().invoke(app, [str(a) for a in args])
@@ -196,7 +198,7 @@ def test_a_damaged_start_bank_is_one_line(tmp_path, damage):
 
     import numpy as np
 
-    from pipeline.banks import load_bank
+    from pipeline.envs.bank import load_bank
 
     model = tmp_path / "landing"
     shutil.copytree(RELEASE / "landing", model)
@@ -221,9 +223,9 @@ def test_a_nan_action_is_refused(tmp_path):
     """A controller whose expert answers NaN stops the evaluation with one line, not a success 0."""
     import numpy as np
 
-    from pipeline.composed import ComposedController
     from pipeline.config import load_params
-    from pipeline.harvest import load_experts
+    from pipeline.control.composed import ComposedController
+    from pipeline.experts.policy import load_experts
 
     experts = load_experts(RELEASE)
 

@@ -9,9 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline import keys as K
+from pipeline.data import keys as K
 from pipeline.errors import JumpError
 from tests.conftest import RELEASE, ROOT
+
+pytestmark = pytest.mark.integration
+
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 WINDOWS = 4
@@ -102,7 +105,7 @@ def test_no_silent_overwrite(harvested):
 def test_crash_leaves_no_half_dataset(tmp_path, monkeypatch):
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from pipeline.datasets import write_dataset
+    from pipeline.data.datasets import write_dataset
 
     calls = {"n": 0}
     real = LeRobotDataset.save_episode
@@ -145,7 +148,7 @@ def test_replace_killed_mid_write_keeps_the_old_set(harvested, tmp_path, monkeyp
     untouched, and nothing is left beside them that a later run trips on."""
     import shutil
 
-    import pipeline.harvest as H
+    import pipeline.data.harvest as H
     from pipeline.config import load_params
 
     root = tmp_path / "transitions"
@@ -181,7 +184,7 @@ def test_a_kill_during_the_swap_leaves_one_whole_set(harvested, tmp_path, monkey
     The old root's other files survive either way."""
     import shutil
 
-    import pipeline.harvest as H
+    import pipeline.data.harvest as H
 
     root = tmp_path / "transitions"
     shutil.copytree(harvested, root)

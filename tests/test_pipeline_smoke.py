@@ -21,6 +21,9 @@ import yaml
 
 from tests.conftest import copy_as_clone
 
+pytestmark = pytest.mark.e2e
+
+
 SMOKE = {
     "profile": "smoke",
     "train": {"warm_start": "models/release"},
@@ -175,7 +178,7 @@ def test_sweep_schema(repro):
 
 
 def test_report(repro):
-    from pipeline.render import is_blank
+    from pipeline.reporting.render import is_blank
 
     copy, _ = repro
     md = (copy / "reports/report.md").read_text()
@@ -208,7 +211,7 @@ def test_report(repro):
 
 def test_report_param_reruns_only_the_report(repro):
     copy, _ = repro
-    assert "up to date" in dvc(copy, "status").stdout.lower() or not dvc(copy, "status").stdout.strip()
+    assert "data and pipelines are up to date" in dvc(copy, "status").stdout.lower()
     p = yaml.safe_load((copy / "params.yaml").read_text())
     p["report"]["envs"] = 3
     (copy / "params.yaml").write_text(yaml.safe_dump(p, sort_keys=False))

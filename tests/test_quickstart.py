@@ -22,6 +22,9 @@ import pytest
 
 from tests.conftest import ROOT, copy_as_clone
 
+pytestmark = pytest.mark.e2e
+
+
 ENV = {"HF_HUB_OFFLINE": "1", "HF_DATASETS_OFFLINE": "1", "MUJOCO_GL": "egl"}
 JUMP = [sys.executable, "-c", "from pipeline.cli import app; app()"]
 VIZ = str(Path(sys.executable).with_name("lerobot-dataset-viz"))

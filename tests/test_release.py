@@ -6,8 +6,10 @@ import json
 
 import pytest
 
-from pipeline.eval_expert import evaluate_expert
+from pipeline.experts.evaluate import evaluate_expert
 from tests.conftest import RELEASE
+
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +108,8 @@ def test_landing_settles_from_touchdowns_over_the_foot(results):
 def test_released_corrector_opens_with_ppo_load(variant):
     from stable_baselines3 import PPO
 
-    from pipeline.corrector import TransitionFeatures, load_corrector, obs_dim
+    from pipeline.corrector.net import TransitionFeatures, load_corrector
+    from pipeline.corrector.obs import obs_dim
 
     d = RELEASE / "corrector" / variant
     meta = json.loads((d / "meta.json").read_text())

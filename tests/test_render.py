@@ -6,8 +6,11 @@ import numpy as np
 import pytest
 
 from pipeline.errors import JumpError
-from pipeline.render import filmstrip, is_blank, render_frames, write_video
-from pipeline.robot import load_model, squat_pose
+from pipeline.reporting.render import filmstrip, is_blank, render_frames, write_video
+from pipeline.robot.model import load_model, squat_pose
+
+pytestmark = pytest.mark.integration
+
 
 W, H = 160, 120
 

@@ -10,12 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline import state as S
-from pipeline.banks import StartBank, chain_handover_states
-from pipeline.env import BatchedJumpEnv
-from pipeline.eval_expert import evaluate_expert_seeds, summary
-from pipeline.harvest import load_experts
+from pipeline.envs.bank import StartBank
+from pipeline.envs.phase_env import BatchedJumpEnv
+from pipeline.experts.banks import chain_handover_states
+from pipeline.experts.evaluate import evaluate_expert_seeds, summary
+from pipeline.experts.policy import load_experts
+from pipeline.robot import state as S
 from tests.conftest import RELEASE, ROOT
+
+pytestmark = pytest.mark.integration
+
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 

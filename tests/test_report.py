@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from pipeline.report import (
+from pipeline.reporting.report import (
     FIGURE_NAMES,
     README_BEGIN,
     README_END,
@@ -19,6 +19,9 @@ from pipeline.report import (
     update_readme,
 )
 from tests.conftest import RELEASE, ROOT
+
+pytestmark = pytest.mark.integration
+
 
 JUMP = str(Path(sys.executable).with_name("jump"))
 
@@ -61,7 +64,7 @@ def test_quick_report_from_the_release(quick):
     import imageio.v3 as iio
     import matplotlib.image as mpimg
 
-    from pipeline.render import is_blank
+    from pipeline.reporting.render import is_blank
 
     md = (quick / "report.md").read_text()
     release = json.loads((RELEASE / "corrector/eval.json").read_text())
@@ -108,7 +111,7 @@ def test_a_figure_over_no_episodes_is_null_in_json_and_na_in_the_report(tmp_path
     """The apex of a cycle no env reached is NaN: written as JSON null (strict JSON), read back as
     NaN, printed n/a and skipped by the plots (a null once crashed the cycles plot)."""
     from pipeline.io import write_json
-    from pipeline.report import _null_to_nan, cycles_table, plot_cycles
+    from pipeline.reporting.report import _null_to_nan, cycles_table, plot_cycles
 
     cell = json.loads((ROOT / "reports/metrics.json").read_text())["hard"]["nominal_5_cycles"]
     cell = {**cell, "apex_m_mean_per_cycle": [2.3, 2.0, float("nan"), float("nan"), float("nan")],

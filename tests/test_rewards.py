@@ -5,8 +5,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pipeline import state as S
-from pipeline.rewards import Kinematics, ballistic_apex, reward_terms, total_reward
+from pipeline.robot import state as S
+from pipeline.sim.kinematics import Kinematics
+from pipeline.task.rewards import ballistic_apex, reward_terms, total_reward
+
+pytestmark = pytest.mark.unit
 
 
 def _known():
@@ -101,8 +104,9 @@ def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
 
     import numpy as np
 
-    from pipeline.rewards import Kinematics, reward_terms
-    from pipeline.robot import GRAVITY
+    from pipeline.robot.model import GRAVITY
+    from pipeline.sim.kinematics import Kinematics
+    from pipeline.task.rewards import reward_terms
 
     cfg = dataclasses.replace(params.phase("flight"), capture_point=True)
     ahead = 0.8 * np.sqrt(1.0 / GRAVITY)  # 0.8 m/s forward, CoM 1 m up
@@ -118,3 +122,63 @@ def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
     assert rc[0] == pytest.approx(1.0) and rc[1] == pytest.approx(np.exp(-cfg.omega["c"] * ahead**2))
     plain = reward_terms(params.phase("flight"), s, kin, a, a)["c"]
     assert plain[1] == pytest.approx(1.0) and plain[0] < 1.0  # the paper's r_c: CoM over the foot
+
+
+def _with_term(raw, name, omega=1.0, weight=0.5):
+    for ph in ("pushoff", "flight", "landing"):
+        raw["phases"][ph]["omega"][name] = omega
+        raw["phases"][ph]["weights"][name] = weight
+    raw["phases"]["pushoff"]["finetune"]["omega"][name] = omega
+    return raw
+
+
+def test_a_new_reward_term_is_one_function_and_its_params():
+    """Adding a term: a registered function plus its omega and weight in params.yaml. The env then
+    logs it (``reward/<name>``), Eq. 3 sums it, and the experts' curve gets its column."""
+    from pipeline.config import load_raw, parse_params
+    from pipeline.envs.phase_env import BatchedJumpEnv
+    from pipeline.experts.train import curve_fields
+    from pipeline.task import rewards as R
+    from tests.conftest import ROOT, release_chained
+
+    @R.term("z")
+    def constant_error(cfg, x):
+        return np.full(x.state.shape[0], 2.0)
+
+    try:
+        params = release_chained(parse_params(_with_term(load_raw(ROOT / "params.yaml"), "z")))
+        env = BatchedJumpEnv("flight", num_envs=2, params=params, seed=0)
+        env.reset()
+        _, reward, _, infos = env.step(np.zeros((2, 6), np.float32))
+        assert infos[0]["reward/z"] == pytest.approx(np.exp(-2.0))
+        terms = {k: np.array([infos[0][f"reward/{k}"]]) for k in R.term_names()}
+        assert "reward/z" in curve_fields()
+        with_z = R.total_reward(params.phases.flight, terms)
+        terms["z"] = np.zeros(1)
+        assert with_z[0] - R.total_reward(params.phases.flight, terms)[0] == pytest.approx(0.5 * np.exp(-2.0))
+    finally:
+        R.TERMS.pop("z")
+
+
+def test_a_term_in_params_without_a_function_is_one_clear_error():
+    from pipeline.config import load_raw, parse_params
+    from pipeline.envs.phase_env import BatchedJumpEnv
+    from pipeline.errors import ConfigError
+    from tests.conftest import ROOT, release_chained
+
+    params = release_chained(parse_params(_with_term(load_raw(ROOT / "params.yaml"), "q")))
+    with pytest.raises(
+        ConfigError, match=r"'phases.flight.omega' .*pipeline/task/rewards.py.*no function for \['q'\]"
+    ):
+        BatchedJumpEnv("flight", num_envs=2, params=params, seed=0)
+
+
+def test_every_phase_names_the_same_terms():
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+    from tests.conftest import ROOT
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["phases"]["landing"]["weights"]["q"] = 0.1
+    with pytest.raises(ConfigError, match="unknown key 'phases.landing.weights.q'"):
+        parse_params(raw)

@@ -2,8 +2,12 @@
 
 import mujoco
 import numpy as np
+import pytest
 
-from pipeline.robot import JOINT_NAMES, load_model, robot_info, squat_pose, torque_limits
+from pipeline.robot.info import robot_info
+from pipeline.robot.model import JOINT_NAMES, load_model, squat_pose, torque_limits
+
+pytestmark = pytest.mark.unit
 
 
 def test_six_torque_controlled_hinges_numbered_like_the_paper():

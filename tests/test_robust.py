@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 
 from pipeline.config import RobustConfig, load_params
-from pipeline.env import PhaseCore
+from pipeline.envs.phase_env import PhaseCore
 from tests.conftest import ROOT
+
+pytestmark = pytest.mark.integration
 
 
 def starts(params, phase="pushoff", n=40, seed=3, bank=None):

@@ -4,9 +4,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from pipeline import state as S
-from pipeline.robot import load_model
+from pipeline.robot import state as S
+from pipeline.robot.model import load_model
 from tests.conftest import turned
+
+pytestmark = pytest.mark.unit
 
 
 def test_layout_order_is_the_papers():

@@ -3,8 +3,11 @@
 import numpy as np
 import pytest
 
-from pipeline import state as S
-from pipeline.transitions import TRANSITIONS, next_phase, transition_id
+from pipeline.config import TRANSITIONS
+from pipeline.robot import state as S
+from pipeline.task.transitions import next_phase, transition_id
+
+pytestmark = pytest.mark.unit
 
 
 def st(h=1.8, vx=0.0, vz=0.0):

@@ -51,8 +51,8 @@ def bc_cmd(
 ) -> None:
     """Behaviour cloning of the teacher label on the harvested LeRobot datasets."""
     from pipeline.config import load_params
-    from pipeline.corrector_train import dataset_roots, train_bc
-    from pipeline.harvest import load_experts
+    from pipeline.corrector.train import dataset_roots, train_bc
+    from pipeline.experts.policy import load_experts
 
     p = load_params(params)
     if epochs < 0:
@@ -89,8 +89,8 @@ def rl_cmd(
 ) -> None:
     """PPO fine-tuning of the corrector on disturbed jump cycles (Table 2 x corrector.rl.disturb_scale)."""
     from pipeline.config import load_params
-    from pipeline.corrector_train import train_rl
-    from pipeline.harvest import load_experts
+    from pipeline.corrector.train import train_rl
+    from pipeline.experts.policy import load_experts
 
     p = load_params(params)
     if timesteps < 0:
@@ -123,7 +123,7 @@ def release_corrector_cmd(
     dst: Path = typer.Option(Path("models/release/corrector"), help="Release folder (tracked in git)."),
 ) -> None:
     """Copy the trained correctors (bc, rl) into the release folder with a model card."""
-    from pipeline.release import release_corrector
+    from pipeline.evaluation.release import release_corrector
 
     release_corrector(src, dst)
     console.print(f"wrote {dst}/MODEL_CARD.md")
@@ -141,8 +141,8 @@ def search_teacher_cmd(
 ) -> None:
     """Label the cycle start's corrections by search on copies of the simulation -> OUT/start (LeRobot)."""
     from pipeline.config import load_params
-    from pipeline.harvest import load_experts
-    from pipeline.search_teacher import search_labels, write_search_dataset
+    from pipeline.corrector.search import search_labels, write_search_dataset
+    from pipeline.experts.policy import load_experts
 
     p = load_params(params)
     if starts < 0 or envs <= 0:

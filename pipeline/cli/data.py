@@ -29,7 +29,7 @@ def harvest_cmd(
     from rich.progress import Progress
 
     from pipeline.config import load_params
-    from pipeline.harvest import harvest
+    from pipeline.data.harvest import harvest
 
     p = load_params(params)
     if windows <= 0 or envs < 0:
@@ -69,7 +69,7 @@ def harvest_cmd(
 @user_errors
 def data_info(path: Path = typer.Argument(..., help="A dataset root, e.g. data/transitions/t23.")) -> None:
     """Verify a dataset (as data verify), then print its counts, harvest summary and per-feature stats."""
-    from pipeline.datasets import dataset_info, verify_dataset
+    from pipeline.data.datasets import dataset_info, verify_dataset
 
     verify_dataset(path)
     info = dataset_info(path)
@@ -102,7 +102,7 @@ def data_info(path: Path = typer.Argument(..., help="A dataset root, e.g. data/t
 def data_verify(path: Path = typer.Argument(..., help="A dataset root, e.g. data/transitions/t23.")) -> None:
     """Check a dataset's files: parquet readable, row counts match meta/, columns match the features,
     stats finite."""
-    from pipeline.datasets import verify_dataset
+    from pipeline.data.datasets import verify_dataset
 
     res = verify_dataset(path)
     console.print(f"OK {path}: {res['episodes']} episodes, {res['frames']} frames", highlight=False)
@@ -118,8 +118,8 @@ def data_show(
     """Print one window frame by frame (and optionally plot it)."""
     import numpy as np
 
-    from pipeline import keys as K
-    from pipeline.datasets import read_table
+    from pipeline.data import keys as K
+    from pipeline.data.datasets import read_table
 
     table = read_table(path).to_pydict()
     idx = [i for i, e in enumerate(table["episode_index"]) if e == episode]

@@ -19,7 +19,7 @@ def env_info(
     as_json: bool = typer.Option(False, "--json", help="Print JSON instead of tables."),
 ) -> None:
     """Print the robot's dimensions, masses, torque limits and the 22-d state layout."""
-    from pipeline.robot import robot_info
+    from pipeline.robot.info import robot_info
 
     info = robot_info()
     if as_json:

@@ -25,9 +25,9 @@ def rollout_cmd(
     """Run the composed controller (hard switching) and save its trajectory for plots."""
     import numpy as np
 
-    from pipeline.composed import ComposedController
     from pipeline.config import load_params
-    from pipeline.harvest import load_experts
+    from pipeline.control.composed import ComposedController
+    from pipeline.experts.policy import load_experts
 
     p = load_params(params)
     if envs <= 0 or seconds <= 0:
@@ -85,7 +85,7 @@ def evaluate_cmd(
 ) -> None:
     """Run the composed controller through K jump cycles 1 -> 2 -> 3 -> 1 and report."""
     from pipeline.config import load_params
-    from pipeline.evaluate import evaluate
+    from pipeline.evaluation.matrix import evaluate
 
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
@@ -132,7 +132,7 @@ def report_cmd(
     at the method without training. `dvc repro` runs it on the pipeline's own models (stage report).
     """
     from pipeline.config import load_params
-    from pipeline.report import build_report, update_readme
+    from pipeline.reporting.report import build_report, update_readme
 
     cdir = correctors or controller / "corrector"
     path = build_report(

@@ -33,7 +33,7 @@ def train_expert_cmd(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
     from pipeline.config import check_phase, load_params
-    from pipeline.experts import train_expert
+    from pipeline.experts.train import train_expert
 
     p = load_params(params)
     check_phase(phase)
@@ -97,7 +97,7 @@ def train_pushoff_repeat_cmd(
     """The push-off that jumps again: go on from CROUCH with starts mixed from its crouches and the
     chain's 3 -> 1 hand-overs (params ``repeat``); writes OUT and OUT/start_bank.npz."""
     from pipeline.config import load_params
-    from pipeline.experts import train_pushoff_repeat
+    from pipeline.experts.train import train_pushoff_repeat
 
     p = load_params(params)
     if timesteps < 0:
@@ -129,7 +129,7 @@ def eval_expert_cmd(
 ) -> None:
     """Judge one expert on its own phase's initial-state distribution."""
     from pipeline.config import load_params
-    from pipeline.eval_expert import evaluate_expert
+    from pipeline.experts.evaluate import evaluate_expert
 
     p = load_params(params)
     if not model.exists():
@@ -163,8 +163,8 @@ def release_experts_cmd(
 ) -> None:
     """Copy the trained experts into the release folder with a model card and eval figures."""
     from pipeline.config import load_params
-    from pipeline.eval_expert import summary
-    from pipeline.release import release_experts
+    from pipeline.evaluation.release import release_experts
+    from pipeline.experts.evaluate import summary
 
     p = load_params(params)
     ev = p.eval_experts

@@ -1,0 +1,7 @@
+"""The skill-transition corrector: its inputs (:mod:`.obs`), network (:mod:`.net`), search
+teacher (:mod:`.search`), RL env (:mod:`.env`) and training (:mod:`.train`)."""
+
+from pipeline.corrector.net import TransitionFeatures
+
+# the released correctors' zips pickle the features extractor as ``pipeline.corrector.TransitionFeatures``
+__all__ = ["TransitionFeatures"]

@@ -1,0 +1,244 @@
+"""A teacher found by search on copies of the simulation (the corrector issue's suggestion), for the
+cycle's first push-off: the start's t31 window (``transitions.start_window``).
+
+Why there: under Table 2 the landing is decided at touchdown by the horizontal CoM-foot offset
+(hard switching: < 0.08 m settles 98 %, 0.08-0.16 m 52 %, > 0.16 m <= 8 %), and that offset is made
+by the disturbed push-off; corrections in the flight or landing windows barely move it
+(docs/experiments.md). So for each disturbed start, K candidate corrections (constant over the
+start's window, which is active until takeoff) are tried on copies of the same start: the same
+seed, so every copy starts identically and the controller is deterministic. The label is the
+candidate with the smallest CoM-foot offset at the first touchdown (the zero correction on ties;
+a fall before touchdown scores worst). The labelled frames are written as a LeRobot dataset
+(``data/search/start``, one episode per start, ``teacher.correction`` = the label) for BC.
+
+Candidates: 0 and a grid over the hip pitch and hip roll (j3, j4) of ``corrector.search.grid``
+times ``max_correction`` (in units of the torque limits).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipeline.config import Params
+from pipeline.control.composed import ComposedController, CorrectorInput
+from pipeline.data import keys as K
+
+#: joints the candidates move (0-based): hip pitch j3, hip roll j4
+SEARCH_JOINTS = (2, 3)
+
+
+def candidates(params: Params) -> np.ndarray:
+    """(K, 6) candidate corrections, the zero correction first."""
+    grid = params.corrector.search.grid
+    out = [np.zeros(6)]
+    for combo in itertools.product(grid, repeat=len(SEARCH_JOINTS)):
+        if any(combo):
+            c = np.zeros(6)
+            c[list(SEARCH_JOINTS)] = combo
+            out.append(c * params.corrector.net.max_correction)
+    return np.array(out)
+
+
+def _start_only(offsets: np.ndarray) -> Callable[[CorrectorInput], np.ndarray]:
+    """A corrector that adds ``offsets[i]`` (n, 6) to env i while its start's window is active."""
+
+    def corr(inp: CorrectorInput) -> np.ndarray:
+        a = np.zeros((len(inp.state), 6))
+        a[inp.start] = offsets[inp.env[inp.start]]
+        return a
+
+    return corr
+
+
+def candidate_scores(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    seed: int,
+    num_envs: int,
+    scale: float | tuple,
+    disturb: str = "table2",
+) -> np.ndarray:
+    """(K, n) touchdown CoM-foot offset of every candidate on copies of the starts (seed, env)."""
+    rows = []
+    for c in candidates(params):
+        offsets = np.repeat(c[None], num_envs, 0)
+        rows.append(
+            touchdown_offset(
+                experts, params, seed=seed, num_envs=num_envs, offsets=offsets, scale=scale, disturb=disturb
+            )
+        )
+    return np.stack(rows)
+
+
+def oracle_offsets(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    seed: int,
+    num_envs: int,
+    scale: float | tuple,
+    disturb: str = "table2",
+) -> np.ndarray:
+    """(n, 6) the best candidate of each start (seed, env), found on copies of the same starts
+    (the first minimum: the zero correction on ties)."""
+    scores = candidate_scores(experts, params, seed=seed, num_envs=num_envs, scale=scale, disturb=disturb)
+    return candidates(params)[np.argmin(scores, axis=0)]
+
+
+def teacher_corrector(
+    experts: dict[int, Any], params: Params, *, seed: int, num_envs: int, scale: float, disturb: str
+) -> Callable[[CorrectorInput], np.ndarray]:
+    """The whole teacher as a corrector (``jump evaluate --variant teacher``): the search label in the
+    start's window (searched on copies of these very starts), the ramp label after real switches."""
+    offsets = oracle_offsets(experts, params, seed=seed, num_envs=num_envs, scale=scale, disturb=disturb)
+    start = _start_only(offsets)
+    return lambda inp: inp.teacher + start(inp)
+
+
+def touchdown_offset(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    seed: int,
+    num_envs: int,
+    offsets: np.ndarray,
+    scale: float | tuple,
+    disturb: str = "table2",
+) -> np.ndarray:
+    """(n,) horizontal CoM-foot distance at each env's first touchdown with ``offsets`` (n, 6) in its
+    start window; inf where it fell (or never touched down) first."""
+    ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed, disturb=disturb,
+                             disturb_scale=scale, corrector=_start_only(offsets))  # fmt: skip
+    out = np.full(num_envs, np.inf)
+    done = np.zeros(num_envs, bool)
+    eps = params.env.foot_contact_eps
+    for _ in range(200):
+        r = ctl.step()
+        td = ~done & ctl.landed & (ctl.sim.foot_min_z() < eps) & ~r.fall
+        out[td] = np.linalg.norm(ctl.sim.kinematics().com_foot_xy()[td], axis=1)
+        done |= td | r.fall | r.blowup
+        if done.all():
+            break
+    return out
+
+
+def search_labels(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    starts: int,
+    seed: int,
+    num_envs: int = 100,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[list[dict[str, np.ndarray]], dict[str, Any]]:
+    """Search every start of ``starts`` (batches of ``num_envs``, seeds ``seed``, ``seed + 1``, ...)
+    and return its start-window frames as episodes (feature key -> (T, ...) array) with the best
+    candidate as ``teacher.correction``, plus a report (mean offset with and without the label)."""
+    cand = candidates(params)
+    scale = tuple(params.corrector.rl.disturb_scale)
+    episodes: list[dict[str, np.ndarray]] = []
+    zero_off, best_off, chosen = [], [], []
+    batches = -(-starts // num_envs)
+    for b in range(batches):
+        s = seed + b
+        scores = candidate_scores(experts, params, seed=s, num_envs=num_envs, scale=scale)  # (K, n)
+        best = np.argmin(scores, axis=0)  # first minimum: the zero candidate on ties
+        zero_off.append(scores[0])
+        best_off.append(scores[best, np.arange(num_envs)])
+        chosen.append(best)
+        episodes += _frames(experts, params, s, num_envs, cand[best], scale)
+        if progress is not None:
+            progress(b + 1, batches)
+    episodes = episodes[:starts]
+    z, bo = np.concatenate(zero_off)[:starts], np.concatenate(best_off)[:starts]
+    report = {
+        "starts": starts,
+        "seed": seed,
+        "candidates": int(len(cand)),
+        "grid": list(params.corrector.search.grid),
+        "touchdown_offset_median_zero": float(np.median(z)),
+        "touchdown_offset_median_best": float(np.median(bo)),
+        "share_below_0.08m_zero": float((z < 0.08).mean()),
+        "share_below_0.08m_best": float((bo < 0.08).mean()),
+        "share_zero_label": float((np.concatenate(chosen)[:starts] == 0).mean()),
+    }
+    return episodes, report
+
+
+def _frames(
+    experts: dict[int, Any], params: Params, seed: int, n: int, offsets: np.ndarray, scale: tuple
+) -> list[dict[str, np.ndarray]]:
+    """Run the labelled starts once and keep the frames while each start's window is active."""
+    ctl = ComposedController(experts, params, num_envs=n, seed=seed, disturb="table2", disturb_scale=scale,
+                             corrector=_start_only(offsets))  # fmt: skip
+    dt = params.env.control_dt
+    buf: list[dict[str, list]] = [{k: [] for k in K.FEATURES} for _ in range(n)]
+    open_ = np.ones(n, bool)
+    while open_.any():
+        obs = ctl.observe()
+        act = ctl.start_window(obs.active) & open_
+        open_ &= act
+        a_trans = np.zeros((n, 6))
+        a_trans[act] = offsets[act]
+        rec = ctl.apply(obs, a_trans)
+        for i in np.flatnonzero(act):
+            b = buf[i]
+            b[K.STATE].append(rec.state[i])
+            b[K.S_SWITCH].append(rec.s_switch[i, 0])
+            b[K.TIME_SINCE_SWITCH].append(rec.win_step[i, 0] * dt)
+            b[K.ACTION].append(rec.a_final[i])
+            b[K.A_OUT].append(rec.a_out[i, 0])
+            b[K.A_IN].append(rec.a_in[i, 0])
+            b[K.A_DIFF].append(rec.a_diff[i, 0])
+            b[K.A_SELECT].append(rec.a_select[i])
+            b[K.TEACHER].append(offsets[i])
+            b[K.REWARD].append(rec.reward[i])
+            b[K.TRANSITION_ID].append(0)
+            b[K.DONE].append(False)
+            b[K.COMPLETE].append(True)
+        open_ &= ~(rec.fall | rec.blowup)
+    eps = []
+    for b in buf:
+        if b[K.STATE]:
+            b[K.DONE][-1] = True
+            eps.append({k: np.asarray(v) for k, v in b.items()})
+    return eps
+
+
+def write_search_dataset(
+    out_root: Path, episodes: list[dict[str, np.ndarray]], report: dict[str, Any]
+) -> Path:
+    import json
+
+    from pipeline.data.datasets import feature_table, write_dataset
+
+    desc = "\n".join(
+        [
+            "Search-based teacher labels for the cycle's first push-off (the start's t31 window of a",
+            "one-legged robot's jump, MuJoCo), under Table 2 disturbances x U(corrector.rl.disturb_scale).",
+            "",
+            f"- starts (episodes): {len(episodes)}, seed {report['seed']} (+1 per batch of envs)",
+            f"- candidates: {report['candidates']} constant corrections of j3, j4 (grid {report['grid']} x",
+            "  max_correction); label = the one with the smallest CoM-foot offset at the first touchdown",
+            f"- touchdown CoM-foot offset, median: {report['touchdown_offset_median_zero']:.3f} m without a",
+            f"  correction, {report['touchdown_offset_median_best']:.3f} m with the label",
+            "- frames: while the start's window is active (until takeoff)",
+            "",
+            feature_table(),
+        ]
+    )
+    return write_dataset(
+        out_root,
+        "start",
+        episodes,
+        task="cycle start: push-off under disturbance, search-labelled correction",
+        description=desc,
+        replace=True,
+        extra_files={"search.json": json.dumps(report, indent=2)},
+    )

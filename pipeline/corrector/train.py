@@ -1,0 +1,387 @@
+"""Training the corrector: behaviour cloning on the harvested LeRobot datasets, then PPO fine-tuning
+in :class:`pipeline.corrector.env.CorrectorEnv`. Both write a corrector folder::
+
+    model.zip     SB3 PPO (the corrector network, pipeline/corrector/net.py), opened by PPO.load
+    meta.json     stage, max_correction, extra_inputs, seeds, sizes, (BC) validation losses
+    curve.csv     BC: one row per epoch; RL: one row per PPO update
+    vecnormalize.pkl  RL: the reward normalisation (the corrector's inputs are normalised inside it)
+    timing.json   wall time and steps/s (.dvcignore'd)
+    checkpoint/   RL: the latest resume point, while training
+
+**BC** fits the deterministic output u to clip(teacher.correction / max_correction, -1, 1) (MSE) on
+the frames of the three datasets, a torch DataLoader over them (read with ``datasets``), windows
+(episodes) split into train and validation by ``corrector.bc.val_fraction`` per dataset. The input
+normalisation (mean, std of the training inputs) is stored in the network.
+
+**RL** continues from the BC weights with PPO (``corrector.rl.ppo``), on disturbed starts.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+from pipeline.config import TRANSITIONS, Params
+from pipeline.corrector.env import CorrectorEnv
+from pipeline.corrector.net import action_mean, policy_kwargs
+from pipeline.corrector.obs import corrector_obs
+from pipeline.data import keys as K
+from pipeline.errors import JumpError
+from pipeline.experts.ppo import UpdateThreads, configure_torch
+from pipeline.io.artifacts import TIMING_FILE, atomic_dir_write, save_model, write_into
+
+BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
+RL_FIELDS = (
+    "update",
+    "timesteps",
+    "reward_mean",
+    "reward_norm",
+    "success_rate",
+    "fall_rate",
+    "ep_len_mean",
+    "episodes",
+    "in_window_share",
+    *(f"correction_abs_mean/{t}" for t in TRANSITIONS),
+)
+
+
+def make_corrector_ppo(env: Any, params: Params, seed: int) -> PPO:
+    """SB3 PPO with the corrector network as its policy (``corrector.net``, ``corrector.rl.ppo``)."""
+    p = params.corrector.rl.ppo
+    return PPO(
+        "MlpPolicy",
+        env,
+        **p.sb3_kwargs(),
+        use_sde=p.use_sde,
+        sde_sample_freq=p.sde_sample_freq,
+        policy_kwargs=policy_kwargs(params.corrector.net),
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
+
+
+def _write_csv(path: Path, fields: tuple[str, ...], rows: list[dict[str, Any]]) -> None:
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def _meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
+    net = params.corrector.net
+    return {
+        "stage": stage,
+        "sb3_algo": "PPO",
+        "seed": seed,
+        "max_correction": net.max_correction,
+        "extra_inputs": net.extra_inputs,
+        "transition_encoder": list(net.transition_encoder),
+        "robot_encoder": list(net.robot_encoder),
+        "action_model": list(net.action_model),
+        **extra,
+    }
+
+
+# --------------------------------------------------------------------------- behaviour cloning
+def dataset_roots(data_root: Path, search_root: Path | None = None) -> list[Path]:
+    """The BC datasets: ``data_root/{t31,t12,t23}`` and, when given, the search labels
+    ``search_root/start`` (pipeline/corrector/search.py)."""
+    roots = [Path(data_root) / t for t in TRANSITIONS]
+    if search_root is not None:
+        roots.append(Path(search_root) / "start")
+    return roots
+
+
+def load_frames(roots: list[Path], params: Params) -> dict[str, dict[str, np.ndarray]]:
+    """Per dataset (keyed by its folder name): corrector inputs ``x`` (n, D), BC targets ``y`` (n, 6)
+    and ``episode`` (n,), read with ``datasets`` from the LeRobot parquet files."""
+    import datasets
+
+    from pipeline.data.datasets import verify_dataset
+
+    datasets.disable_progress_bars()
+    dt = params.env.control_dt
+    net = params.corrector.net
+    steps = np.array([round(params.transitions.windows[t] / dt) for t in TRANSITIONS])
+    out = {}
+    for root in roots:
+        verify_dataset(root)
+        files = sorted(str(p) for p in (root / "data").glob("*/*.parquet"))
+        ds = datasets.load_dataset("parquet", data_files=files, split="train").with_format("numpy")
+        col = lambda k, ds=ds: np.asarray(ds[k], np.float64)  # noqa: E731
+        n = len(ds)
+        tid = col(K.TRANSITION_ID).reshape(n).astype(np.int64)
+        x = corrector_obs(
+            col(K.A_DIFF),
+            col(K.S_SWITCH),
+            col(K.A_SELECT),
+            col(K.STATE),
+            tid,
+            np.rint(col(K.TIME_SINCE_SWITCH).reshape(n) / dt),
+            steps[tid],
+            extra_inputs=net.extra_inputs,
+        )
+        y = np.clip(col(K.TEACHER) / net.max_correction, -1.0, 1.0).astype(np.float32)
+        out[root.name] = {"x": x, "y": y, "episode": np.asarray(ds["episode_index"]).reshape(n)}
+    return out
+
+
+def split_by_episode(
+    frames: dict[str, dict[str, np.ndarray]], val_fraction: float, seed: int
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Train / validation masks per transition: whole windows (episodes) go to one side."""
+    rng = np.random.default_rng([seed, 1])
+    train, val = {}, {}
+    for t, f in frames.items():
+        eps = np.unique(f["episode"])
+        n_val = max(1, int(round(val_fraction * len(eps)))) if len(eps) > 1 else 0
+        held = rng.choice(eps, size=n_val, replace=False)
+        val[t] = np.isin(f["episode"], held)
+        train[t] = ~val[t]
+    return train, val
+
+
+def train_bc(
+    roots: list[Path],
+    experts: dict[int, Any],
+    params: Params,
+    out_dir: Path,
+    *,
+    epochs: int,
+    seed: int = 0,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """Behaviour cloning of the teacher label; writes the corrector folder ``out_dir``."""
+    from torch.utils.data import DataLoader, TensorDataset
+
+    if epochs <= 0:
+        raise JumpError(f"epochs must be > 0, got {epochs}")
+    torch.set_num_threads(1)
+    t0 = time.perf_counter()
+    cfg = params.corrector.bc
+    frames = load_frames([Path(r) for r in roots], params)
+    train_m, val_m = split_by_episode(frames, cfg.val_fraction, seed)
+    xs = np.concatenate([f["x"][train_m[t]] for t, f in frames.items()])
+    ys = np.concatenate([f["y"][train_m[t]] for t, f in frames.items()])
+    mean = xs.mean(axis=0)
+    std = xs.std(axis=0)
+    std = np.where(std < 1e-3, 1.0, std)  # constant inputs (flags) pass through centred
+    env = CorrectorEnv(experts, params, num_envs=2, seed=seed, disturb="none")
+    model = make_corrector_ppo(env, params, seed)
+    policy = model.policy
+    policy.features_extractor.set_normalization(mean, std)
+    params_to_fit = [
+        *policy.features_extractor.parameters(),
+        *policy.mlp_extractor.policy_net.parameters(),
+        *policy.action_net.parameters(),
+    ]
+    opt = torch.optim.Adam(params_to_fit, lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
+    gen = torch.Generator().manual_seed(seed)
+    loader = DataLoader(
+        TensorDataset(torch.as_tensor(xs), torch.as_tensor(ys)),
+        batch_size=cfg.batch_size,
+        shuffle=True,
+        generator=gen,
+    )
+    val = {
+        t: (torch.as_tensor(f["x"][val_m[t]]), torch.as_tensor(f["y"][val_m[t]])) for t, f in frames.items()
+    }
+
+    def val_losses() -> dict[str, float]:
+        with torch.no_grad():
+            return {t: float(((action_mean(policy, x) - y) ** 2).mean()) for t, (x, y) in val.items()}
+
+    #: the loss of a corrector that outputs 0 (hard switching), for scale
+    zero = {t: float((y**2).mean()) for t, (_, y) in val.items()}
+
+    rows: list[dict[str, Any]] = []
+    for epoch in range(1, epochs + 1):
+        policy.train()
+        total, count = 0.0, 0
+        for xb, yb in loader:
+            loss = ((action_mean(policy, xb) - yb) ** 2).mean()
+            if not torch.isfinite(loss):
+                raise JumpError(f"BC: the training loss is {float(loss)} in epoch {epoch}; no model written")
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(xb)
+            count += len(xb)
+        policy.eval()
+        vl = val_losses()
+        n_val = {t: len(v[0]) for t, v in val.items()}
+        overall = sum(vl[t] * n_val[t] for t in vl) / max(sum(n_val.values()), 1)
+        if not np.isfinite(overall):
+            raise JumpError(f"BC: the validation loss is {overall} in epoch {epoch}; no model written")
+        row = {"epoch": epoch, "train_loss": total / max(count, 1), "val_loss": overall}
+        row.update({f"val_loss/{t}": v for t, v in vl.items()})
+        rows.append(row)
+        if progress is not None:
+            progress(epoch, row)
+    last = rows[-1]
+    meta = _meta(
+        params,
+        "bc",
+        seed,
+        epochs=epochs,
+        train_frames=int(len(xs)),
+        val_frames={t: int(v[0].shape[0]) for t, v in val.items()},
+        val_loss=last["val_loss"],
+        val_loss_per_transition={t: last[f"val_loss/{t}"] for t in frames},
+        datasets=[str(r) for r in roots],
+        val_loss_zero_per_transition=zero,
+        train_loss=last["train_loss"],
+        teacher_ramp_steps={t: int(v) for t, v in params.corrector.teacher.ramp_steps.items()},
+    )
+    wall = time.perf_counter() - t0
+
+    def write(d: Path) -> None:
+        save_model(model, d / "model.zip")
+        (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+        _write_csv(d / "curve.csv", BC_FIELDS, rows)
+        (d / TIMING_FILE).write_text(json.dumps({"wall_s": round(wall, 2)}) + "\n")
+
+    write_into(Path(out_dir), write)
+    return {**meta, "wall_s": round(wall, 2)}
+
+
+# --------------------------------------------------------------------------- RL fine-tuning
+class RLCurveLogger(BaseCallback):
+    """Per PPO update: the env's cycle stats to the curve rows; a checkpoint every few updates."""
+
+    def __init__(self, *, out_dir: Path, rows: list[dict[str, Any]], wall_offset: float, every: int,
+                 meta: dict[str, Any], progress: Any = None) -> None:  # fmt: skip
+        super().__init__()
+        self.out_dir, self.rows, self.every, self.meta, self.progress = out_dir, rows, every, meta, progress
+        self.wall_offset = wall_offset
+        self._t0 = time.perf_counter()
+
+    def wall(self) -> float:
+        return self.wall_offset + time.perf_counter() - self._t0
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_training_start(self) -> None:
+        self.training_env.unwrapped.stats.clear()
+
+    def _on_rollout_end(self) -> None:
+        env: CorrectorEnv = self.training_env.unwrapped
+        s = env.stats.summary()
+        env.stats.clear()
+        row = {"update": len(self.rows) + 1, "timesteps": self.num_timesteps, **s}
+        self.rows.append(row)
+        best = max(r["reward_mean"] for r in self.rows) or 1.0
+        for r in self.rows:
+            r["reward_norm"] = r["reward_mean"] / best
+        if self.progress is not None:
+            self.progress(self.num_timesteps, row)
+        if row["update"] % self.every == 0:
+            meta, wall = {**self.meta, "timesteps": self.num_timesteps}, self.wall()
+            atomic_dir_write(
+                self.out_dir / "checkpoint", lambda d: _write_rl(d, self.model, meta, self.rows, wall)
+            )
+
+
+def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
+    """The RL corrector's files into the existing folder ``d``."""
+    save_model(model, d / "model.zip")
+    venv = model.get_env()
+    if isinstance(venv, VecNormalize):
+        venv.save(str(d / "vecnormalize.pkl"))
+    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    _write_csv(d / "curve.csv", RL_FIELDS, rows)
+    steps = int(meta["timesteps"])
+    (d / TIMING_FILE).write_text(
+        json.dumps({"wall_s": round(wall, 2), "steps_per_s": round(steps / max(wall, 1e-9), 1)}) + "\n"
+    )
+
+
+def _read_rows(path: Path) -> list[dict[str, Any]]:
+    if not path.exists():
+        return []
+    with path.open() as f:
+        return [{k: (int(float(v)) if k in ("update", "timesteps", "episodes") else float(v))
+                 for k, v in r.items()} for r in csv.DictReader(f)]  # fmt: skip
+
+
+def train_rl(
+    bc_dir: Path,
+    experts: dict[int, Any],
+    params: Params,
+    out_dir: Path,
+    *,
+    total_timesteps: int,
+    resume: bool = False,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """PPO fine-tuning of the BC corrector in ``bc_dir``; writes the corrector folder ``out_dir``.
+    With ``resume``, continues from ``out_dir/checkpoint`` when it exists."""
+    if total_timesteps <= 0:
+        raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
+    bc_dir, out_dir = Path(bc_dir), Path(out_dir)
+    if not (bc_dir / "model.zip").exists():
+        raise JumpError(f"no BC corrector at {bc_dir} (run `jump train-corrector bc` first)")
+    configure_torch()
+    rl = params.corrector.rl
+    env = CorrectorEnv(
+        experts,
+        params,
+        num_envs=rl.num_envs,
+        seed=rl.seed,
+        disturb="table2",
+        disturb_scale=tuple(rl.disturb_scale),
+    )
+    venv: Any = VecMonitor(env)
+    if rl.ppo.norm_reward:
+        venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=rl.ppo.gamma)
+    ckpt = out_dir / "checkpoint"
+    bc_meta = json.loads((bc_dir / "meta.json").read_text())
+    meta = _meta(params, "rl", rl.seed, init_from=str(bc_dir), bc_val_loss=bc_meta.get("val_loss"),
+                 disturb_scale=list(rl.disturb_scale), imitation_weight=rl.imitation_weight,
+                 success_bonus=rl.success_bonus, total_timesteps=total_timesteps)  # fmt: skip
+    rows: list[dict[str, Any]] = []
+    wall_offset, done = 0.0, 0
+    if resume and (ckpt / "model.zip").exists():
+        if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
+            venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
+        model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
+        rows = _read_rows(ckpt / "curve.csv")
+        wall_offset = float(json.loads((ckpt / TIMING_FILE).read_text())["wall_s"])
+        done = int(json.loads((ckpt / "meta.json").read_text())["timesteps"])
+    else:
+        model = make_corrector_ppo(venv, params, rl.seed)
+        bc = PPO.load(bc_dir / "model.zip", device="cpu")
+        weights = {k: v for k, v in bc.policy.state_dict().items() if k != "log_std"}
+        missing, unexpected = model.policy.load_state_dict(weights, strict=False)
+        if unexpected or set(missing) - {"log_std"}:
+            raise JumpError(
+                f"{bc_dir}: the BC network does not match corrector.net ({missing or unexpected})"
+            )
+        with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
+            model.policy.log_std.fill_(params.corrector.net.log_std_init)
+    cb = RLCurveLogger(out_dir=out_dir, rows=rows, wall_offset=wall_offset, every=rl.checkpoint_every,
+                       meta=meta, progress=progress)  # fmt: skip
+    if total_timesteps > done:
+        model.learn(
+            total_timesteps - done,
+            callback=[cb, UpdateThreads(rl.ppo.update_threads)],
+            reset_num_timesteps=done == 0,
+        )
+    meta = {**meta, "timesteps": int(model.num_timesteps)}
+    wall = cb.wall()
+    write_into(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))
+    shutil.rmtree(ckpt, ignore_errors=True)
+    return {**meta, "wall_s": round(wall, 2), "steps_per_s": round(meta["timesteps"] / max(wall, 1e-9), 1)}

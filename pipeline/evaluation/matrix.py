@@ -1,0 +1,362 @@
+"""Evaluate the composed controller through K jump cycles (``jump evaluate``, default K = 1).
+
+Each of N envs starts at a push-off start state (the same for every variant with the same seed;
+with ``--disturb table2`` the paper's Table 2 errors are added) and runs 1 -> 2 -> 3 -> 1, K times.
+**Success** = no fall (top below the fall height, tilt above the fall angle, knee on the floor, or a
+simulation blow-up) from the start until the t31 window after the K-th 3 -> 1 switch has run its full
+0.2 s; an env that has not got there within K x ``max_time`` s counts as a failure too.
+
+Figures per cell (variant x condition):
+
+- ``success_rate``; ``survival_per_cycle`` (fraction that completed cycle 1, 2, ..., K);
+- ``apex_m_mean`` / ``_std``: highest top height of the first cycle, all envs;
+  ``apex_m_mean_per_cycle`` / ``_std_per_cycle``: of each cycle, over the envs that took off in it;
+- ``landing_{x,y}_m_{mean,std}``: the foot's first floor contact after the 2 -> 3 switch against
+  the takeoff point (foot at the 1 -> 2 switch), first cycle, envs that landed;
+  ``landing_vs_start_{x,y}_m_{mean,std}``: the same landing point against the foot's start point,
+  the paper's "target point" of a jump in place (Sec. 3.2: x = -0.92, y = -0.49 m without the
+  corrector, -0.10 / -0.29 with it);
+- per transition (t31, t12, t23), across each switch (the first control step of the incoming
+  expert, state s_k at the switch -> s_k+1): ``switch_action_jump_max`` (largest ||a_k - a_k-1||),
+  ``switch_roll_rate_jump_max`` and ``switch_pitch_rate_jump_max`` (largest |delta roll rate| and
+  |delta pitch rate|, rad/s, the posture discontinuity of the paper's Figs. 8-9);
+- ``correction_abs_mean_per_joint`` (the paper's Fig. 10): per transition, the mean |a_trans| of
+  each joint over the steps its window was the active one (0 for ``hard``); also as scalar keys
+  ``correction_<t>_j<k>`` (k = 1..6), since DVC's metrics drop list values.
+
+Variants: ``hard`` (no corrector), ``teacher`` (the BC labels themselves as the corrector, an
+oracle: the search label in the start's window, found on copies of these very starts, and the ramp
+after each real switch; :func:`pipeline.corrector.search.teacher_corrector`), ``bc`` and ``rl`` (the
+trained corrector networks in ``<controller>/corrector/<variant>`` or ``corrector_dir``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipeline.config import CYCLE_SECONDS, TRANSITIONS, Params
+from pipeline.control.composed import ComposedController, Corrector, teacher_oracle
+from pipeline.errors import JumpError
+from pipeline.experts.policy import load_experts
+from pipeline.robot import state as S
+
+VARIANTS = ("hard", "teacher", "bc", "rl")
+DISTURBANCES = ("none", "table2")
+
+
+def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | None) -> Corrector | None:
+    """The corrector of a variant (None for hard switching)."""
+    if variant == "hard":
+        return None
+    if variant == "teacher":
+        return teacher_oracle
+    from pipeline.corrector.net import load_corrector
+
+    return load_corrector(corrector_dir or controller_dir / "corrector" / variant)
+
+
+def _stat(x: np.ndarray) -> tuple[float, float]:
+    return (float(x.mean()), float(x.std())) if x.size else (float("nan"), float("nan"))
+
+
+def evaluate(
+    controller_dir: Path,
+    params: Params,
+    *,
+    variant: str = "hard",
+    disturb: str = "none",
+    episodes: int = 100,
+    seed: int = 0,
+    max_time: float = CYCLE_SECONDS,
+    record: bool = False,
+    corrector_dir: Path | None = None,
+    disturb_scale: float = 1.0,
+    cycles: int = 1,
+) -> dict[str, Any]:
+    """One cell: ``episodes`` envs seeded ``seed`` run ``cycles`` jump cycles (``max_time`` s each at
+    most) with one variant; returns the figures listed in the module docstring. ``record`` adds
+    ``trajectory``: per control step, the top position (T, N, 3), height h (T, N), phase (T, N),
+    final action and correction (T, N, 6), the MuJoCo qpos (T, N, 13) for rendering and ``live``
+    (T, N; the env had neither finished nor fallen before the step), plus ``success`` (N,) and
+    ``points``: the foot's ``start_xy``, ``takeoff_xy`` and first ``land_xy`` (N, 2; NaN if none)."""
+    if variant not in VARIANTS:
+        raise JumpError(f"unknown variant {variant!r}; expected one of {', '.join(VARIANTS)}")
+    if disturb not in DISTURBANCES:
+        raise JumpError(f"unknown disturbance {disturb!r}; expected one of {', '.join(DISTURBANCES)}")
+    if episodes <= 0:
+        raise JumpError(f"--episodes must be > 0, got {episodes}")
+    if cycles < 1:
+        raise JumpError(f"--cycles must be >= 1, got {cycles}")
+    experts = load_experts(controller_dir)
+    if variant == "teacher":
+        from pipeline.corrector.search import teacher_corrector
+
+        corrector = teacher_corrector(
+            experts, params, seed=seed, num_envs=episodes, scale=disturb_scale, disturb=disturb
+        )
+    else:
+        corrector = make_corrector(variant, Path(controller_dir), corrector_dir)
+    ctl = ComposedController(
+        experts,
+        params,
+        num_envs=episodes,
+        seed=seed,
+        disturb=disturb,
+        disturb_scale=disturb_scale,
+        corrector=corrector,
+    )
+    n = episodes
+    eps = params.env.foot_contact_eps
+    done = np.zeros(n, bool)  # finished (success or failure)
+    success = np.zeros(n, bool)
+    completed = np.zeros(n, np.int64)  # cycles completed (t31 window after a 3 -> 1 switch has run)
+    in_cycle = np.zeros(n, np.int64)  # the cycle each env is in (0-based; = 3 -> 1 switches seen)
+    apex = np.full((n, cycles), np.nan)
+    apex[:, 0] = ctl.state[:, S.H]
+    flew = np.zeros((n, cycles), bool)  # took off (1 -> 2) in each cycle
+    start_xy = ctl.sim.kinematics().foot[:, :2].copy()
+    takeoff_xy = np.full((n, 2), np.nan)
+    land_xy = np.full((n, 2), np.nan)
+    jump_max = np.zeros((n, 3))
+    rate_jump = np.zeros((n, 3, 2))  # |delta roll rate|, |delta pitch rate| across each switch
+    prev_a = np.zeros((n, 6))
+    corr_sum = np.zeros((3, 6))
+    corr_n = np.zeros(3)
+    keys = ("top", "h", "phase", "a_final", "a_trans", "qpos", "live")
+    traj: dict[str, list] = {k: [] for k in keys}
+    for _ in range(int(round(cycles * max_time / params.env.control_dt))):
+        r = ctl.step()
+        live = ~done
+        first = r.win_open & (r.win_step == 0) & live[:, None]  # first action after each switch
+        first[:, 0] &= ~ctl.start_window(0)
+        if first.any():
+            jmp = np.linalg.norm(r.a_final - prev_a, axis=1)
+            rates = slice(S.ANG_VEL.start, S.ANG_VEL.start + 2)  # roll rate, pitch rate
+            drate = np.abs(r.next_state[:, rates] - r.state[:, rates])
+            for t in range(3):
+                m = first[:, t]
+                jump_max[m, t] = np.maximum(jump_max[m, t], jmp[m])
+                rate_jump[m, t] = np.maximum(rate_jump[m, t], drate[m])
+        prev_a = r.a_final
+        for t in range(3):
+            m = live & (r.active == t)
+            corr_sum[t] += np.abs(r.a_trans[m]).sum(axis=0)
+            corr_n[t] += m.sum()
+        c = np.minimum(in_cycle, cycles - 1)
+        h = r.next_state[:, S.H]
+        upd = live & (in_cycle < cycles)
+        apex[upd, c[upd]] = np.fmax(apex[upd, c[upd]], h[upd])
+        first_cycle = live & (in_cycle == 0)  # landing figures: the first jump
+        tk = live & (r.switched == 1) & (in_cycle < cycles)
+        flew[tk, in_cycle[tk]] = True
+        takeoff_xy[tk & first_cycle] = r.foot[tk & first_cycle, :2]
+        contact = ctl.sim.foot_min_z() < eps
+        new_land = first_cycle & (ctl.phase == 3) & np.isnan(land_xy[:, 0]) & contact
+        land_xy[new_land] = r.foot[new_land, :2]
+        in_cycle += (r.switched == 0) & live
+        failed = live & (r.fall | r.blowup)
+        completed += live & ctl.cycle_done(r)
+        ok = live & (completed >= cycles)
+        success |= ok
+        done |= failed | ok
+        if record:
+            for k, v in (("top", r.top), ("h", h), ("phase", r.phase), ("a_final", r.a_final)):
+                traj[k].append(np.array(v))
+            traj["a_trans"].append(r.a_trans.copy())
+            traj["live"].append(live.copy())
+            traj["qpos"].append(ctl.sim.qpos.copy())
+        if done.all():
+            break
+    landed = ~np.isnan(land_xy[:, 0]) & ~np.isnan(takeoff_xy[:, 0])
+    dxy = land_xy[landed] - takeoff_xy[landed]
+    dst = land_xy[landed] - start_xy[landed]
+    a_mean, a_std = _stat(apex[:, 0])
+    out: dict[str, Any] = {
+        "variant": variant,
+        "disturb": disturb,
+        "episodes": n,
+        "seed": seed,
+        "cycles": cycles,
+        "success_rate": float(success.mean()),
+        "survival_per_cycle": [float((completed >= k + 1).mean()) for k in range(cycles)],
+        "apex_target_m": params.phase("pushoff").targets.top_height,
+        "apex_m_mean": a_mean,
+        "apex_m_std": a_std,
+        "apex_m_mean_per_cycle": [_stat(apex[flew[:, k], k])[0] for k in range(cycles)],
+        "apex_m_std_per_cycle": [_stat(apex[flew[:, k], k])[1] for k in range(cycles)],
+        "landed": int(landed.sum()),
+        **_xy_stats("landing", dxy),
+        **_xy_stats("landing_vs_start", dst),
+        "switch_action_jump_max": {t: float(jump_max[:, i].max()) for i, t in enumerate(TRANSITIONS)},
+        "switch_roll_rate_jump_max": {t: float(rate_jump[:, i, 0].max()) for i, t in enumerate(TRANSITIONS)},
+        "switch_pitch_rate_jump_max": {t: float(rate_jump[:, i, 1].max()) for i, t in enumerate(TRANSITIONS)},
+        "correction_abs_mean_per_joint": {
+            t: (corr_sum[i] / max(corr_n[i], 1)).round(6).tolist() for i, t in enumerate(TRANSITIONS)
+        },
+        # the same as scalars, which `dvc metrics show|diff` and `dvc plots` see (they drop lists)
+        **{
+            f"correction_{t}_j{j + 1}": round(float(corr_sum[i][j] / max(corr_n[i], 1)), 6)
+            for i, t in enumerate(TRANSITIONS)
+            for j in range(6)
+        },
+        "disturb_scale": disturb_scale,
+        "switch_action_jump_mean": {
+            t: float(jump_max[:, i][jump_max[:, i] > 0].mean()) if (jump_max[:, i] > 0).any() else 0.0
+            for i, t in enumerate(TRANSITIONS)
+        },
+    }
+    if record:
+        out["trajectory"] = {k: np.stack(v) for k, v in traj.items()}
+        out["success"] = success
+        out["points"] = {"start_xy": start_xy, "takeoff_xy": takeoff_xy, "land_xy": land_xy}
+    return out
+
+
+def _xy_stats(name: str, dxy: np.ndarray) -> dict[str, float]:
+    """``{name}_x_m_mean``, ``_x_m_std``, ``_y_m_mean``, ``_y_m_std`` of offsets (n, 2)."""
+    x_mean, x_std = _stat(dxy[:, 0])
+    y_mean, y_std = _stat(dxy[:, 1])
+    return {
+        f"{name}_x_m_mean": x_mean,
+        f"{name}_x_m_std": x_std,
+        f"{name}_y_m_mean": y_mean,
+        f"{name}_y_m_std": y_std,
+    }
+
+
+#: the matrix's conditions: (disturbance, Table 2 factor, jump cycles)
+CONDITIONS: dict[str, tuple[str, float, int]] = {
+    "nominal": ("none", 1.0, 1),
+    "disturbed": ("table2", 1.0, 1),
+    "disturbed_2x": ("table2", 2.0, 1),
+    "nominal_5_cycles": ("none", 1.0, 5),
+}
+
+
+def _mean_cells(cells: list[dict[str, Any]]) -> dict[str, Any]:
+    """Average of per-seed cells (same episodes each): numbers and lists/dicts of numbers elementwise."""
+    out: dict[str, Any] = {}
+    for k, v in cells[0].items():
+        vals = [c[k] for c in cells]
+        if isinstance(v, bool) or k in ("seed", "variant", "disturb"):
+            continue
+        if isinstance(v, int | float):
+            out[k] = float(np.nanmean(vals)) if k != "landed" else int(sum(vals))
+        elif isinstance(v, list):
+            out[k] = np.nanmean(np.array(vals, float), axis=0).round(6).tolist()
+        elif isinstance(v, dict):
+            out[k] = {kk: (np.nanmean([c[k][kk] for c in cells], axis=0).round(6).tolist()) for kk in v}
+    out["episodes"] = int(sum(c["episodes"] for c in cells))
+    out["seeds"] = [c["seed"] for c in cells]
+    out["success_rate_per_seed"] = [c["success_rate"] for c in cells]
+    return out
+
+
+def evaluate_matrix(
+    controller_dir: Path,
+    params: Params,
+    *,
+    variants: tuple[str, ...] = VARIANTS,
+    corrector_dirs: dict[str, Path] | None = None,
+    progress: Any = None,
+) -> dict[str, dict[str, dict[str, Any]]]:
+    """Every variant x condition (:data:`CONDITIONS`) on each of ``evaluate.seeds`` (``evaluate.episodes``
+    envs each, the same starts for every variant): ``{variant: {condition: cell}}``, each cell the
+    per-seed mean of :func:`evaluate`'s figures plus ``success_rate_per_seed``."""
+    ev = params.evaluate
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for v in variants:
+        out[v] = {}
+        for cond, (disturb, scale, cycles) in CONDITIONS.items():
+            cells = [
+                evaluate(
+                    controller_dir,
+                    params,
+                    variant=v,
+                    disturb=disturb,
+                    disturb_scale=scale,
+                    episodes=ev.episodes,
+                    seed=s,
+                    max_time=ev.max_time,
+                    corrector_dir=(corrector_dirs or {}).get(v),
+                    cycles=cycles,
+                )  # fmt: skip
+                for s in ev.seeds
+            ]
+            out[v][cond] = _mean_cells(cells)
+            if progress is not None:
+                progress(v, cond, out[v][cond])
+    return out
+
+
+def matrix_table(matrix: dict[str, dict[str, dict[str, Any]]]) -> str:
+    """The evaluation matrix as a markdown table (one row per variant x condition)."""
+    lines = [
+        "| variant | condition | success (per seed) | apex (m) | landing x / y vs takeoff (m) | "
+        "switch jump max t31 / t12 / t23 | mean \\|a_trans\\| t31 / t12 / t23 |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for v, conds in matrix.items():
+        for c, r in conds.items():
+            per = ", ".join(f"{x:.2f}" for x in r["success_rate_per_seed"])
+            jump = " / ".join(f"{r['switch_action_jump_max'][t]:.2f}" for t in TRANSITIONS)
+            corr = " / ".join(f"{np.mean(r['correction_abs_mean_per_joint'][t]):.3f}" for t in TRANSITIONS)
+            lines.append(
+                f"| {v} | {c} | **{r['success_rate']:.3f}** ({per}) | {r['apex_m_mean']:.3f} ± "
+                f"{r['apex_m_std']:.3f} | {r['landing_x_m_mean']:+.3f} ± {r['landing_x_m_std']:.3f} / "
+                f"{r['landing_y_m_mean']:+.3f} ± {r['landing_y_m_std']:.3f} | {jump} | {corr} |"
+            )
+    return "\n".join(lines)
+
+
+def evaluate_sweep(
+    controller_dir: Path,
+    params: Params,
+    *,
+    corrector_dirs: dict[str, Path] | None = None,
+    progress: Any = None,
+) -> dict[str, dict[str, dict[str, Any]]]:
+    """The disturbance sweep (``params.sweep``): each variant at Table 2 x each scale (0: the
+    nominal starts), ``episodes`` envs on each of ``seeds``, one jump cycle:
+    ``{variant: {f"{scale:g}": cell}}`` with each cell as in :func:`evaluate_matrix`."""
+    sw = params.sweep
+    bad = [v for v in sw.variants if v not in VARIANTS]
+    if bad:
+        raise JumpError(f"sweep.variants: unknown variant {bad[0]!r}; expected some of {', '.join(VARIANTS)}")
+    if any(k < 0 for k in sw.scales):
+        raise JumpError(f"sweep.scales must be >= 0, got {list(sw.scales)}")
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for v in sw.variants:
+        out[v] = {}
+        for k in sw.scales:
+            cells = [
+                evaluate(
+                    controller_dir,
+                    params,
+                    variant=v,
+                    disturb="table2",
+                    disturb_scale=float(k),
+                    episodes=sw.episodes,
+                    seed=s,
+                    max_time=params.evaluate.max_time,
+                    corrector_dir=(corrector_dirs or {}).get(v),
+                )
+                for s in sw.seeds
+            ]
+            out[v][f"{k:g}"] = _mean_cells(cells)
+            if progress is not None:
+                progress(v, f"x{k:g}", out[v][f"{k:g}"])
+    return out
+
+
+def cell_line(variant: str, condition: str, c: dict[str, Any]) -> str:
+    """One progress line for a finished cell (the evaluate and sweep stages print these)."""
+    surv = f", per cycle {c['survival_per_cycle']}" if c.get("cycles", 1) > 1 else ""
+    return (
+        f"{variant:>7}/{condition:<16}: success {c['success_rate']:.3f} {c['success_rate_per_seed']}{surv}, "
+        f"apex {c['apex_m_mean']:.3f} m, "
+        f"landing x {c['landing_x_m_mean']:+.3f} y {c['landing_y_m_mean']:+.3f} m"
+    )

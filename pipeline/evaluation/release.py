@@ -1,0 +1,186 @@
+"""Copy trained experts into ``models/release/`` (tracked in git) with a model card and their
+evaluation figures, so later stages and users can run without training first."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from pipeline.config import PHASES, Params
+from pipeline.errors import JumpError
+from pipeline.experts.evaluate import APEX_TOLERANCE, SUCCESS_BAR, evaluate_expert_seeds
+from pipeline.io.artifacts import read_wall_s
+
+FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
+BARS = {
+    "pushoff": "takeoff upright (<10 deg) in >= 95 %, ballistic apex of the top within +-5 % of 2.5 m",
+    "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first",
+    "landing": (
+        ">= 95 % settle (no fall, |v| < 0.3 m/s, tilt < 10 deg) at the end of the 1 s window, from the"
+        " chain's touchdowns"
+    ),
+}
+KEYS = {
+    "pushoff": ("success_rate", "takeoff_rate", "apex_m_mean", "apex_m_std", "apex_within_5pct_rate"),
+    "flight": (
+        "success_rate",
+        "max_abs_roll_deg",
+        "max_abs_pitch_deg",
+        "touchdown_rate",
+        "fall_rate",
+        "start_angmom_xy_mean",
+        "touchdown_com_foot_m_mean",
+        "touchdown_com_foot_m_p90",
+    ),
+    "landing": (
+        "success_rate",
+        "settled_rate",
+        "fall_rate",
+        "hop_rate",
+        "unsettled_rate",
+        "final_speed_mean",
+        "start_com_foot_m_p90",
+        "settled_rate_near_start",
+        "settled_rate_far_start",
+    ),
+}
+
+
+def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
+    """The experts issue's bar for ``phase`` on an eval-expert result (landing: on its ``chain``
+    figures, the touchdowns the composed chain hands over, when the result has them)."""
+    if phase == "pushoff":
+        target = params.phase("pushoff").targets.top_height
+        ok = r["success_rate"] >= SUCCESS_BAR
+        return ok and abs(r["apex_m_mean"] - target) <= APEX_TOLERANCE * target
+    return r.get("chain", r)["success_rate"] >= SUCCESS_BAR
+
+
+#: released beside the three experts when trained: the crouch-only push-off the flight starts from
+#: (its bank's provenance; the chain's push-off is ``pushoff``, its repeat leg)
+EXTRA = ("pushoff_crouch",)
+
+
+def release_experts(
+    src: Path, dst: Path, params: Params, *, episodes: int = 100, seeds: Sequence[int] = (0,)
+) -> dict[str, Any]:
+    """Copy ``src/<phase>`` (and ``src/pushoff_crouch`` when there) into ``dst``, judge each expert
+    on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write ``eval.json`` and the card."""
+    for phase in PHASES:
+        if not (src / phase / "model.zip").exists():
+            raise JumpError(f"no trained expert at {src / phase}")
+    dst.mkdir(parents=True, exist_ok=True)
+    results: dict[str, Any] = {}
+    for name in (*PHASES, *EXTRA):
+        if not (src / name / "model.zip").exists():
+            continue
+        (dst / name).mkdir(exist_ok=True)
+        for f in FILES:
+            if (src / name / f).exists():
+                shutil.copy(src / name / f, dst / name / f)
+    for phase in PHASES:
+        results[phase] = evaluate_expert_seeds(phase, dst / phase, params, episodes=episodes, seeds=seeds)
+    (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")
+    lines = [
+        "# Released phase experts",
+        "",
+        "SB3 PPO experts of the full profile, one folder per phase (`model.zip`, `vecnormalize.pkl`",
+        "with the observation statistics, `meta.json`, the training `curve.csv`; flight and landing",
+        "also `start_bank.npz`, the hand-over states they start from, `pipeline/envs/bank.py`).",
+        "Load one with `pipeline.experts.policy.load_expert('models/release/<phase>')`; judge it with",
+        "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 1000`.",
+        "`pushoff_crouch/` is the push-off trained from crouches alone, which the flight starts from;",
+        "`pushoff/` went on from it, also from the chain's 3 -> 1 hand-overs (its `start_bank.npz`).",
+        "",
+        "| phase | params hash | timesteps | wall (s) | steps/s |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for phase in PHASES:
+        meta = json.loads((dst / phase / "meta.json").read_text())
+        wall = read_wall_s(dst / phase)
+        lines.append(
+            f"| {phase} | `{meta['params_hash']}` | {meta['timesteps']:,} | {wall:.0f} | "
+            f"{meta['timesteps'] / max(wall, 1e-9):,.0f} |"
+        )
+    lines += [
+        "",
+        f"## Evaluation ({episodes} episodes on each of seeds {list(seeds)}, each on its own phase's "
+        "start states; disjoint start sets)",
+        "",
+    ]
+    for phase in PHASES:
+        for r in results[phase]["per_seed"]:
+            ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
+            figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
+            if "chain" in r:
+                where = "the 3 -> 1 hand-overs" if phase == "pushoff" else "the chain's touchdowns"
+                chain = ", ".join(f"{k} {r['chain'][k]:.4g}" for k in KEYS[phase])
+                figures = f"from {where}: {chain}; from the training starts: {figures}"
+            lines.append(f"- **{phase}**, seed {r['seed']} ({ok}: {BARS[phase]}): {figures}")
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
+    return results
+
+
+CORRECTOR_FILES = ("model.zip", "meta.json", "curve.csv", "vecnormalize.pkl", "timing.json")
+
+
+def release_corrector(src: Path, dst: Path) -> None:
+    """Copy ``src/{bc,rl}`` (trained correctors) into ``dst`` with a model card."""
+    for v in ("bc", "rl"):
+        if not (src / v / "model.zip").exists():
+            raise JumpError(f"no trained corrector at {src / v}")
+    lines = [
+        "# Released skill-transition correctors",
+        "",
+        "SB3 PPO policies (pipeline/corrector/net.py: transition encoder on [a_diff, s_switch], robot-state",
+        "encoder on [a_select, s_t], action model -> a_trans), open with `PPO.load(.../model.zip)` or",
+        "`pipeline.corrector.load_corrector`; judge with",
+        "`jump evaluate --controller models/release --variant bc|rl --disturb none|table2 --seed 1`.",
+        "",
+    ]
+    for v in ("bc", "rl"):
+        (dst / v).mkdir(parents=True, exist_ok=True)
+        for f in CORRECTOR_FILES:
+            if (src / v / f).exists():
+                shutil.copy(src / v / f, dst / v / f)
+        meta = json.loads((src / v / "meta.json").read_text())
+        wall = read_wall_s(src / v)
+        keys = ("seed", "max_correction", "extra_inputs", "epochs", "val_loss", "timesteps", "disturb_scale",
+                "imitation_weight", "success_bonus")  # fmt: skip
+        figures = ", ".join(f"{k} {meta[k]}" for k in keys if k in meta)
+        lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
+    lines += [
+        "",
+        "The RL corrector trained on push-off starts with Table 2 disturbances x U(disturb_scale) from the",
+        "seed above; the search labels of BC came from seeds 50000+, the harvest from seed 0. Evaluation",
+        "seeds (params evaluate.seeds: 1, 2, 3) are none of these: no evaluated start was seen in training.",
+    ]
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
+    write_corrector_evaluation(dst)
+
+
+def write_corrector_evaluation(dst: Path) -> None:
+    """(Re)write the evaluation section of ``dst/MODEL_CARD.md`` from ``dst/eval.json`` (the matrix
+    of :func:`pipeline.evaluation.matrix.evaluate_matrix`), keeping the card's text above it."""
+    card = dst / "MODEL_CARD.md"
+    lines = card.read_text().split("\n## Evaluation")[0].rstrip("\n").split("\n")
+    if (dst / "eval.json").exists():
+        from pipeline.evaluation.matrix import matrix_table
+
+        ev = json.loads((dst / "eval.json").read_text())
+        first = next(iter(next(iter(ev.values())).values()))
+        lines += [
+            "",
+            f"## Evaluation (`eval.json`; {first['episodes']} episodes per cell = seeds {first['seeds']} x "
+            f"{first['episodes'] // len(first['seeds'])}, the same starts for every variant)",
+            "",
+            matrix_table(ev),
+            "",
+            "Five jumps in a row (`nominal_5_cycles`), the posture discontinuity at each switch, the landing",
+            "point against the start and the disturbance sweep (`sweep.json`), with plots and the rendered",
+            "jump: `jump report --controller models/release` (-> `reports/quick/report.md`).",
+        ]
+    (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")

@@ -1,0 +1,499 @@
+"""Phase experts: PPO training on the batched env (with checkpoints and resume), and the one
+loader that returns a ready-to-act expert (observation normalisation applied).
+
+An expert folder holds::
+
+    model.zip         SB3 PPO
+    vecnormalize.pkl  observation statistics (when params train.ppo.norm_obs)
+    meta.json         phase, timesteps, params hash, seed
+    curve.csv         one row per PPO update (see :class:`CurveLogger`)
+    start_bank.npz    flight / landing: the hand-over states it was trained from (pipeline/experts/banks.py)
+    timing.json       wall time and steps/s (.dvcignore'd: a rerun with the same seed writes the
+                      same bytes in every other file, so DVC tells a real change from a clock)
+    checkpoint/       the latest resume point (same files), while training
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
+
+from pipeline.config import Params, check_phase
+from pipeline.envs.bank import PREVIOUS_PHASE
+from pipeline.envs.phase_env import BatchedJumpEnv
+from pipeline.errors import JumpError
+from pipeline.experts.banks import make_bank, make_chain_bank
+from pipeline.experts.policy import Expert
+from pipeline.experts.ppo import UpdateThreads, configure_torch, make_ppo
+from pipeline.io.artifacts import (
+    TIMING_FILE,
+    atomic_dir_write,
+    read_curve,
+    read_wall_s,
+    save_model,
+    write_curve,
+    write_into,
+)
+from pipeline.robot import state as S
+from pipeline.task.rewards import term_names
+
+
+def curve_fields() -> tuple[str, ...]:
+    """The columns of an expert's ``curve.csv``: one ``reward/<name>`` per registered reward term."""
+    return (
+        "update",
+        "timesteps",
+        "reward_mean",
+        "reward_norm",
+        *(f"reward/{name}" for name in term_names()),
+        "ep_return_mean",
+        "ep_len_mean",
+        "success_rate",
+        "fall_rate",
+        "episodes",
+        "blowups",
+    )
+
+
+#: init options added after experts were released: left out of the hash while at these values,
+#: so an expert trained before the option existed keeps its hash
+_HASH_OPTIONAL_INIT = {"joint_vel_noise_keeps_angmom": False, "from_expert_noise": True}
+_HASH_OPTIONAL_PHASE = {
+    "end_bonus_angmom_cut": 0.0,
+    "end_bonus_angmom_free": 0.0,
+    "end_bonus_angmom_full": 1.5,
+    "finetune": None,
+    "capture_point": False,
+}
+
+
+def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
+    """Short hash of everything that defines an expert: env, its phase, PPO settings (and, for the
+    push-off's repeat leg, ``repeat``)."""
+    ph = asdict(params.phase(phase))
+    for k, neutral in _HASH_OPTIONAL_INIT.items():
+        if ph["init"].get(k) == neutral:
+            del ph["init"][k]
+    for k, neutral in _HASH_OPTIONAL_PHASE.items():
+        if ph.get(k) == neutral:
+            del ph[k]
+    ppo = asdict(params.train.ppo)
+    if ppo.get("update_threads") == 1:  # the default: hashes of experts trained before it stay
+        del ppo["update_threads"]
+    spec = {"env": asdict(params.env), "phase": ph, "ppo": ppo}
+    if params.train.warm_start:  # only when set: the hashes of experts trained from scratch stay
+        spec["warm_start"] = params.train.warm_start
+    if repeat:
+        spec["repeat"] = asdict(params.repeat) if params.repeat is not None else None
+    sel = params.train.select
+    if sel is not None and phase in sel.phases:  # only when on: the expert is another one
+        spec["select"] = asdict(sel)
+    if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
+        spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
+    blob = json.dumps(spec, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:12]
+
+
+class BestOnValidation(BaseCallback):
+    """Every ``every`` PPO updates (at the end of a rollout, before the update), run the current
+    deterministic policy on ``episodes`` validation episodes of ``phase`` (seed ``seed``, from
+    ``bank``) and keep a copy of the policy and its observation statistics when its success is the
+    best so far (``params.train.select``). Draws nothing from the training generators."""
+
+    def __init__(
+        self, phase: str, params: Params, cfg: Any, bank: np.ndarray | None, heading_frame: bool
+    ) -> None:
+        super().__init__()
+        self.phase, self.params, self.cfg, self.bank = phase, params, cfg, bank
+        self.heading_frame = heading_frame
+        self.updates = 0
+        self.best: dict[str, Any] | None = None
+        self.history: list[list[float]] = []
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        self.updates += 1
+        if self.updates % self.cfg.every == 0:
+            self.check()
+
+    def check(self) -> float:
+        """Score the current policy; keep it if it is the best so far. Returns its success."""
+        import copy
+
+        from pipeline.experts.evaluate import phase_figures
+
+        venv = self.model.get_env()
+        rms = copy.deepcopy(venv.obs_rms) if isinstance(venv, VecNormalize) and venv.norm_obs else None
+        clip, eps = (venv.clip_obs, venv.epsilon) if isinstance(venv, VecNormalize) else (10.0, 1e-8)
+        meta = {"phase": self.phase, "heading_frame": self.heading_frame}
+        expert = Expert(self.model, rms, clip, eps, meta)
+        r = phase_figures(self.phase, expert, self.params, self.cfg.episodes, self.cfg.seed, self.bank)
+        score = float(r["success_rate"])
+        self.history.append([int(self.num_timesteps), round(score, 4)])
+        if self.best is None or score > self.best["score"]:
+            self.best = {
+                "score": score,
+                "timesteps": int(self.num_timesteps),
+                "policy": copy.deepcopy(self.model.policy.state_dict()),
+                "obs_rms": rms,
+            }
+        return score
+
+    def restore(self) -> dict[str, Any] | None:
+        """Put the best policy (and its observation statistics) back into the model; returns what
+        was selected (for the expert's meta), or None when nothing was scored."""
+        if self.best is None:
+            return None
+        self.model.policy.load_state_dict(self.best["policy"])
+        venv = self.model.get_env()
+        if self.best["obs_rms"] is not None:
+            venv.obs_rms = self.best["obs_rms"]
+        return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
+                "validation": self.history, "episodes": self.cfg.episodes, "seed": self.cfg.seed}  # fmt: skip
+
+
+class CurveLogger(BaseCallback):
+    """Per PPO update: the rollout's mean step reward, each reward term, episode stats, SPS, to a CSV
+    (``reward_norm`` = reward_mean / max so far, as the paper's Fig. 6), plus SB3's own logger; and
+    a checkpoint every ``checkpoint_every`` updates."""
+
+    def __init__(
+        self,
+        *,
+        out_dir: Path,
+        rows: list[dict[str, Any]],
+        wall_offset: float,
+        checkpoint_every: int,
+        meta: dict[str, Any],
+        progress: Any = None,
+    ) -> None:
+        super().__init__()
+        self.out_dir = out_dir
+        self.rows = rows
+        self.wall_offset = wall_offset
+        self.checkpoint_every = checkpoint_every
+        self.meta = meta
+        self.progress = progress
+        self._t0 = time.perf_counter()
+        self._t_last = self._t0
+        self._steps_last = 0
+
+    def _on_training_start(self) -> None:
+        self._steps_last = self.num_timesteps
+        self.training_env.unwrapped.stats.clear()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def wall(self) -> float:
+        return self.wall_offset + time.perf_counter() - self._t0
+
+    def _on_rollout_end(self) -> None:
+        base: BatchedJumpEnv = self.training_env.unwrapped
+        s = base.stats.summary()
+        base.stats.clear()
+        now = time.perf_counter()
+        sps = (self.num_timesteps - self._steps_last) / max(now - self._t_last, 1e-9)
+        self._t_last, self._steps_last = now, self.num_timesteps
+        row = {
+            "update": len(self.rows) + 1,
+            "timesteps": self.num_timesteps,
+            "wall_s": round(self.wall(), 2),
+            "sps": round(sps, 1),
+            **{k: s[k] for k in curve_fields() if k in s},
+        }
+        self.rows.append(row)
+        best = max(r["reward_mean"] for r in self.rows) or 1.0
+        for r in self.rows:
+            r["reward_norm"] = r["reward_mean"] / best
+        for k in (
+            "reward_mean",
+            "success_rate",
+            "ep_len_mean",
+            "fall_rate",
+            *(f"reward/{t}" for t in term_names()),
+        ):
+            self.logger.record(f"jump/{k}", s[k])
+        self.logger.record("jump/sps", sps)
+        if self.progress is not None:
+            self.progress(self.num_timesteps, row)
+        if row["update"] % self.checkpoint_every == 0:
+            self.save_checkpoint()
+
+    def save_checkpoint(self) -> None:
+        meta = {**self.meta, "timesteps": self.num_timesteps}
+        atomic_dir_write(
+            self.out_dir / "checkpoint",
+            lambda d: save_expert_files(d, self.model, meta, self.rows, self.wall()),
+        )
+
+
+def save_expert_files(
+    d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall_s: float
+) -> None:
+    save_model(model, d / "model.zip")
+    venv = model.get_env()
+    if isinstance(venv, VecNormalize):
+        venv.save(str(d / "vecnormalize.pkl"))
+    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    write_curve(d / "curve.csv", rows, curve_fields())
+    timing = {
+        "wall_s": round(wall_s, 2),
+        "timesteps": int(meta["timesteps"]),
+        "steps_per_s": round(meta["timesteps"] / max(wall_s, 1e-9), 1),
+        "updates": [[r["update"], r["timesteps"], r["wall_s"], r["sps"]] for r in rows if "sps" in r],
+    }
+    (d / TIMING_FILE).write_text(json.dumps(timing) + "\n")
+
+
+def stale_checkpoint(out_dir: Path, params: Params, phase: str, *, repeat: bool = False) -> bool:
+    """True when ``out_dir/checkpoint`` exists but was made with other params (for an expert with a
+    fine-tune: other than those of its fine-tune leg; ``repeat``: of the push-off's repeat leg)."""
+    meta = out_dir / "checkpoint" / "meta.json"
+    if not meta.exists():
+        return False
+    want = params_hash(params.finetune_leg(phase), phase, repeat=repeat)
+    return json.loads(meta.read_text()).get("params_hash") != want
+
+
+def _complete(out_dir: Path, params: Params, phase: str, total_timesteps: int) -> bool:
+    """``out_dir`` holds a finished expert of these params with at least ``total_timesteps``."""
+    meta = out_dir / "meta.json"
+    if not (out_dir / "model.zip").exists() or not meta.exists():
+        return False
+    m = json.loads(meta.read_text())
+    same = m.get("params_hash") == params_hash(params, phase)
+    return same and int(m.get("timesteps", 0)) >= total_timesteps
+
+
+class HeadingFrameObs(VecEnvWrapper):
+    """Observations (and ``terminal_observation``) through :func:`pipeline.robot.state.heading_frame`."""
+
+    def reset(self) -> np.ndarray:
+        return S.heading_frame(self.venv.reset()).astype(np.float32)
+
+    def step_wait(self):
+        obs, rew, done, infos = self.venv.step_wait()
+        for i in np.flatnonzero(done):
+            term = infos[i].get("terminal_observation")
+            if term is not None:
+                infos[i]["terminal_observation"] = S.heading_frame(term)[0].astype(np.float32)
+        return S.heading_frame(obs).astype(np.float32), rew, done, infos
+
+
+def make_train_env(
+    params: Params,
+    phase: str,
+    seed: int,
+    num_envs: int | None = None,
+    start_bank: np.ndarray | None = None,
+) -> VecMonitor | VecEnvWrapper:
+    venv = VecMonitor(
+        BatchedJumpEnv(phase, num_envs=num_envs, params=params, seed=seed, start_bank=start_bank)
+    )
+    if params.phase(phase).heading_frame:
+        venv = HeadingFrameObs(venv)
+    ppo = params.train.ppo
+    if ppo.norm_obs or ppo.norm_reward:
+        venv = VecNormalize(
+            venv, norm_obs=ppo.norm_obs, norm_reward=ppo.norm_reward, gamma=ppo.gamma, clip_obs=10.0
+        )
+    return venv
+
+
+def train_expert(
+    phase: str,
+    params: Params,
+    out_dir: Path,
+    *,
+    total_timesteps: int,
+    finetune_timesteps: int = 0,
+    seed: int = 0,
+    resume: bool = False,
+    num_envs: int | None = None,
+    progress: Any = None,
+    upstream: Path | None = None,
+) -> dict[str, Any]:
+    """Train (or resume) the PPO expert of ``phase``; writes the expert folder ``out_dir``.
+
+    Flight and landing first write their start bank ``out_dir/start_bank.npz``, made by running the
+    upstream expert (``upstream``, default ``phases.<phase>.init.from_expert``; see
+    :mod:`pipeline.experts.banks`), and train from it.
+
+    With ``resume``, training continues from ``out_dir/checkpoint`` when it exists: the timestep
+    counter, curve and normalisation statistics carry on. With ``finetune_timesteps`` > 0 and a
+    ``phases.<phase>.finetune`` block, the first ``total_timesteps`` train the base expert into
+    ``out_dir/base`` (kept; skipped on resume once complete) and PPO then continues from it for
+    ``finetune_timesteps`` with the fine-tune settings (env seed ``seed + 1``). With
+    ``train.warm_start``, PPO instead goes on from that folder's expert of ``phase`` for
+    ``total_timesteps + finetune_timesteps`` more steps (one leg). Returns the meta dict.
+    """
+    check_phase(phase)
+    if total_timesteps <= 0:
+        raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
+    if finetune_timesteps < 0:
+        raise JumpError(f"fine-tune timesteps must be >= 0, got {finetune_timesteps}")
+    bank = val = None
+    if phase in PREVIOUS_PHASE:
+        made = make_bank(phase, params, upstream)
+        made.save(Path(out_dir))
+        bank = made.states
+        val = made.chain_states if made.chain_states is not None else made.states
+    args = (resume, num_envs, progress, bank)
+    if params.train.warm_start:  # one leg from the given expert, with the fine-tune settings if any
+        src = Path(params.train.warm_start) / phase
+        if not (src / "model.zip").is_file():
+            raise JumpError(f"train.warm_start: no {phase} expert in {params.train.warm_start}")
+        done = int(json.loads((src / "meta.json").read_text())["timesteps"])
+        total = done + total_timesteps + finetune_timesteps
+        if progress is not None:  # this run's steps, not the warm-start expert's counter
+            args = (resume, num_envs, lambda steps, row: progress(steps - done, row), bank)
+        return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src, val_bank=val)
+    if finetune_timesteps == 0 or params.phase(phase).finetune is None:
+        return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None, val_bank=val)
+    base, base_dir = params.base_leg(phase), out_dir / "base"
+    if not (resume and _complete(base_dir, base, phase, total_timesteps)):
+        _train_leg(phase, base, base_dir, total_timesteps, seed, *args, None, val_bank=val)
+    total = total_timesteps + finetune_timesteps
+    leg = params.finetune_leg(phase)
+    return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir, val_bank=val)
+
+
+def train_pushoff_repeat(
+    params: Params,
+    out_dir: Path,
+    *,
+    crouch: Path,
+    flight: Path,
+    landing: Path,
+    timesteps: int,
+    seed: int = 0,
+    resume: bool = False,
+    num_envs: int | None = None,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """The push-off that jumps again (``params.repeat``): PPO goes on from the crouch-trained
+    push-off expert in ``crouch`` for ``timesteps`` more steps, with its fine-tune settings, from
+    a ``repeat.chain_fraction`` share of the chain's 3 -> 1 hand-overs (the chain of ``crouch``,
+    ``flight`` and ``landing``; the bank is written to ``out_dir/start_bank.npz``) and its crouches
+    for the rest (env seed ``seed + 2``). Returns the meta dict."""
+    if params.repeat is None:
+        raise JumpError("params.yaml has no 'repeat' block (the push-off's repeat leg)")
+    if timesteps <= 0:
+        raise JumpError(f"repeat timesteps must be > 0, got {timesteps}")
+    crouch = Path(crouch)
+    if not (crouch / "model.zip").is_file():
+        raise JumpError(f"no crouch-trained push-off expert at {crouch} (model.zip missing)")
+    bank = make_chain_bank(params, crouch, flight, landing)
+    bank.save(Path(out_dir))
+    done = int(json.loads((crouch / "meta.json").read_text())["timesteps"])
+    leg = params.finetune_leg("pushoff")
+    args = (resume, num_envs, progress, bank.states, crouch)
+    return _train_leg("pushoff", leg, Path(out_dir), done + timesteps, seed + 2, *args, repeat=True)
+
+
+def _train_leg(
+    phase: str,
+    params: Params,
+    out_dir: Path,
+    total_timesteps: int,
+    seed: int,
+    resume: bool,
+    num_envs: int | None,
+    progress: Any,
+    start_bank: np.ndarray | None,
+    init_from: Path | None,
+    *,
+    repeat: bool = False,
+    val_bank: np.ndarray | None = None,
+) -> dict[str, Any]:
+    """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
+    else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
+    counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``)."""
+    configure_torch()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt = out_dir / "checkpoint"
+    ppo = params.train.ppo
+    meta = {
+        "phase": phase,
+        "seed": seed,
+        "params_hash": params_hash(params, phase, repeat=repeat),
+        "total_timesteps": total_timesteps,
+        "sb3_algo": "PPO",
+        "num_envs": num_envs or params.env.num_envs,
+        "heading_frame": params.phase(phase).heading_frame,
+    }
+    venv = make_train_env(params, phase, seed, num_envs, start_bank)
+    rows: list[dict[str, Any]] = []
+    wall_offset = 0.0
+    if resume and (ckpt / "model.zip").exists():
+        old = json.loads((ckpt / "meta.json").read_text())
+        if old.get("params_hash") != meta["params_hash"]:
+            raise JumpError(f"checkpoint in {ckpt} was made with other params; train without --resume")
+        if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
+            venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
+        model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
+        rows = read_curve(ckpt / "curve.csv")
+        wall_offset = read_wall_s(ckpt)
+        done = int(old["timesteps"])
+    elif init_from is not None:
+        old = json.loads((init_from / "meta.json").read_text())
+        if isinstance(venv, VecNormalize) and (init_from / "vecnormalize.pkl").exists():
+            stats = VecNormalize.load(str(init_from / "vecnormalize.pkl"), venv.venv)
+            venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
+        model = PPO.load(init_from / "model.zip", env=venv, device="cpu")
+        model.set_random_seed(seed)
+        rows = read_curve(init_from / "curve.csv")
+        wall_offset = read_wall_s(init_from)
+        done = int(old["timesteps"])
+        meta["finetune_from_timesteps"] = done
+    else:
+        model = make_ppo(venv, ppo, seed)
+        done = 0
+    from stable_baselines3.common.logger import configure
+
+    model.set_logger(configure(str(out_dir / "sb3_log"), ["csv"]))
+    cb = CurveLogger(
+        out_dir=out_dir,
+        rows=rows,
+        wall_offset=wall_offset,
+        checkpoint_every=params.train.checkpoint_every,
+        meta=meta,
+        progress=progress,
+    )
+    remaining = total_timesteps - done
+    sel = params.train.select
+    best = None
+    if sel is not None and phase in sel.phases:
+        vb = val_bank if val_bank is not None else start_bank
+        best = BestOnValidation(phase, params, sel, vb, params.phase(phase).heading_frame)
+    if remaining > 0:
+        cbs = [cb, *([best] if best else []), UpdateThreads(ppo.update_threads)]  # scored on 1 thread
+        model.learn(remaining, callback=cbs, reset_num_timesteps=done == 0)
+    if best is not None:
+        best.check()  # the last policy competes too
+        meta["selected"] = best.restore()
+    meta = {**meta, "timesteps": int(model.num_timesteps)}
+    wall = cb.wall()
+
+    def write(d: Path) -> None:
+        save_expert_files(d, model, meta, rows, wall)
+
+    # the finished expert: files replaced atomically, the checkpoint dropped
+    for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", TIMING_FILE):
+        (out_dir / name).unlink(missing_ok=True)
+    write_into(out_dir, write)
+    shutil.rmtree(ckpt, ignore_errors=True)
+    return {**meta, "wall_s": round(wall, 2)}

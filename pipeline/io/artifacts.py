@@ -1,0 +1,118 @@
+"""Training artifacts on disk: folders written whole or not at all, SB3 zips saved byte for byte
+the same for the same run (no clock, no memory addresses), the wall-time file, and the curve CSV.
+The experts and the corrector write through these."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import shutil
+import zipfile
+from pathlib import Path
+from typing import Any
+
+
+def atomic_dir_write(dst: Path, write: Any) -> None:
+    """Write a folder via ``write(tmp_dir)`` and move it into place only when complete."""
+    tmp = dst.with_name(dst.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    write(tmp)
+    old = dst.with_name(dst.name + ".old")
+    shutil.rmtree(old, ignore_errors=True)
+    if dst.exists():
+        dst.rename(old)
+    tmp.rename(dst)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def write_into(out_dir: Path, write: Any) -> None:
+    """Write files via ``write(tmp)`` into a temporary folder inside ``out_dir``, then move each into
+    ``out_dir`` (a crash leaves the previous files or none, never half of one)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / "final.tmp"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    write(tmp)
+    for f in tmp.iterdir():
+        f.replace(out_dir / f.name)
+    tmp.rmdir()
+
+
+#: what SB3 saves that depends on the clock (episode wall times, the start time): left out
+_CLOCK_ATTRS = ["ep_info_buffer", "ep_success_buffer", "start_time"]
+
+
+TIMING_FILE = "timing.json"
+
+
+def _stable_data(raw: bytes) -> bytes:
+    """SB3's ``data`` entry with only the pickled form of each serialised object: the readable
+    extras beside it print memory addresses (``<function ... at 0x7f...>``) that differ per run."""
+    data = json.loads(raw)
+    for k, v in data.items():
+        if isinstance(v, dict) and ":serialized:" in v:
+            data[k] = {key: v[key] for key in (":type:", ":serialized:") if key in v}
+    return json.dumps(data, indent=4).encode()
+
+
+def _stable_system_info(raw: bytes) -> bytes:
+    """SB3's ``system_info.txt`` without its OS line, which names the machine's kernel build: the
+    library versions it keeps are pinned by ``requirements.lock``, so the bytes do not depend on
+    the machine that trained."""
+    lines = raw.decode().splitlines(keepends=True)
+    return "".join(ln for ln in lines if not ln.startswith("- OS:")).encode()
+
+
+def save_model(model: Any, path: Path) -> None:
+    """``model.save`` with the same bytes for the same weights: no clock-dependent attributes
+    (SB3 sets them again when learning starts), no memory addresses, no kernel build, fixed zip
+    timestamps."""
+    buf = io.BytesIO()
+    model.save(buf, exclude=_CLOCK_ATTRS)
+    tmp = path.with_name(path.name + ".tmp")
+    with zipfile.ZipFile(buf) as src, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as dst:
+        for info in src.infolist():
+            zi = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            zi.compress_type = zipfile.ZIP_DEFLATED
+            zi.external_attr = info.external_attr
+            body = src.read(info.filename)
+            if info.filename == "data":
+                body = _stable_data(body)
+            elif info.filename == "system_info.txt":
+                body = _stable_system_info(body)
+            dst.writestr(zi, body)
+    tmp.replace(path)
+
+
+def read_wall_s(d: Path) -> float:
+    """Wall time recorded in an expert folder (``timing.json``; older folders: ``meta.json``)."""
+    for name, key in ((TIMING_FILE, "wall_s"), ("meta.json", "wall_s")):
+        if (d / name).exists():
+            v = json.loads((d / name).read_text()).get(key)
+            if v is not None:
+                return float(v)
+    return 0.0
+
+
+def write_curve(path: Path, rows: list[dict[str, Any]], fields: tuple[str, ...]) -> None:
+    """One CSV row per update with the columns ``fields`` (floats to 6 significant digits)."""
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def read_curve(path: Path) -> list[dict[str, Any]]:
+    if not path.exists():
+        return []
+    with path.open() as f:
+        return [
+            {
+                k: float(v) if k not in ("update", "timesteps", "episodes", "blowups") else int(float(v))
+                for k, v in r.items()
+            }
+            for r in csv.DictReader(f)
+        ]

@@ -1,0 +1,45 @@
+"""The paper's Table 2 initial-state disturbance, defined once: what the evaluation applies to a
+jump cycle's first push-off start (``disturb="table2"``), what the corrector's RL trains under, and,
+with ``robust.scale_max`` > 0, what the push-off expert trains from (its crouches)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.config import Params
+from pipeline.robot.state import quat_to_rpy, rpy_to_quat
+
+
+def sample_disturbance(
+    rng: np.random.Generator, n: int, params: Params, scale: float | np.ndarray = 1.0
+) -> tuple[np.ndarray, ...]:
+    """Table 2 initial-state errors for n envs: joint angles (n, 6) rad, base roll/pitch/yaw (n, 3)
+    rad, base linear velocity (n, 3) m/s. Each magnitude is |N(mean, std)|; joint and base angle
+    errors get a random sign each; the velocity error points along a uniformly random horizontal
+    direction. ``scale`` (scalar or (n,)) multiplies every error (the sweep's k x Table 2)."""
+    d = params.disturbance
+    k = np.broadcast_to(np.asarray(scale, float), (n,))
+
+    def mag(mean_std: tuple[float, float], shape: tuple[int, ...]) -> np.ndarray:
+        x = np.abs(rng.normal(mean_std[0], mean_std[1], shape))
+        return x * k.reshape((n,) + (1,) * (len(shape) - 1))
+
+    sign = lambda shape: rng.choice([-1.0, 1.0], size=shape)  # noqa: E731
+    dq = np.deg2rad(mag(d.joint_angle_deg, (n, 6))) * sign((n, 6))
+    drpy = np.deg2rad(mag(d.base_angle_deg, (n, 3))) * sign((n, 3))
+    heading = rng.uniform(0, 2 * np.pi, n)
+    v = mag(d.velocity_mps, (n,))
+    dv = np.stack([v * np.cos(heading), v * np.sin(heading), np.zeros(n)], axis=1)
+    return dq, drpy, dv
+
+
+def apply_disturbance(
+    qpos: np.ndarray, qvel: np.ndarray, dq: np.ndarray, drpy: np.ndarray, dv: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Copies of start states (qpos (n, 13), qvel (n, 12)) with the errors of
+    :func:`sample_disturbance` added: joint angles, base roll/pitch/yaw, base linear velocity."""
+    qpos, qvel = qpos.copy(), qvel.copy()
+    qpos[:, 7:13] += dq
+    qpos[:, 3:7] = rpy_to_quat(quat_to_rpy(qpos[:, 3:7]) + drpy)
+    qvel[:, 0:3] += dv
+    return qpos, qvel
