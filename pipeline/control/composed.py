@@ -30,7 +30,7 @@ from pipeline.config import TRANSITION_PHASES, TRANSITIONS, Params
 from pipeline.errors import JumpError
 from pipeline.robot import state as S
 from pipeline.sim.batch import RobotBatch
-from pipeline.task.disturbance import apply_disturbance, sample_disturbance
+from pipeline.task.disturbance import check_disturbance, disturb_starts
 from pipeline.task.phases import PhaseTask
 from pipeline.task.transitions import next_phase, transition_id
 
@@ -134,8 +134,7 @@ class ComposedController:
         disturb: str = "none",
         disturb_scale: float | tuple[float, float] = 1.0,
     ) -> None:
-        if disturb not in ("none", "table2"):
-            raise JumpError(f"unknown disturbance {disturb!r}; expected none or table2")
+        check_disturbance(disturb)
         self.disturb_scale = disturb_scale
         ramp = params.corrector.teacher.ramp_steps
         self.ramp_steps = np.array([int(ramp[t]) for t in TRANSITIONS])
@@ -168,11 +167,7 @@ class ComposedController:
         u = np.stack([r.random(PhaseTask.draws()) for r in rngs])
         qpos, qvel, clearance = self.tasks[1].sample_initial(u)
         if self.disturb == "table2":
-            ds = self.disturb_scale
-            scales = [r.uniform(*ds) if isinstance(ds, tuple | list) else ds for r in rngs]
-            parts = [sample_disturbance(r, 1, self.params, k) for r, k in zip(rngs, scales, strict=True)]
-            dq, drpy, dv = (np.concatenate([p[j] for p in parts]) for j in range(3))
-            qpos, qvel = apply_disturbance(qpos, qvel, dq, drpy, dv)
+            qpos, qvel = disturb_starts(rngs, qpos, qvel, self.params, self.disturb_scale)
         return qpos, qvel, clearance
 
     def _clear(self, ids: np.ndarray) -> None:

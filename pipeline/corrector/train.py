@@ -18,9 +18,7 @@ normalisation (mean, std of the training inputs) is stored in the network.
 
 from __future__ import annotations
 
-import csv
 import json
-import shutil
 import time
 from pathlib import Path
 from typing import Any
@@ -38,7 +36,16 @@ from pipeline.corrector.obs import corrector_obs
 from pipeline.data import keys as K
 from pipeline.errors import JumpError
 from pipeline.experts.ppo import UpdateThreads, configure_torch
-from pipeline.io.artifacts import TIMING_FILE, atomic_dir_write, save_model, write_into
+from pipeline.io.artifacts import (
+    TIMING_FILE,
+    atomic_dir_write,
+    finish_run,
+    resume_run,
+    save_model,
+    save_run,
+    write_curve,
+    write_into,
+)
 
 BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
 RL_FIELDS = (
@@ -69,14 +76,6 @@ def make_corrector_ppo(env: Any, params: Params, seed: int) -> PPO:
         device="cpu",
         verbose=0,
     )
-
-
-def _write_csv(path: Path, fields: tuple[str, ...], rows: list[dict[str, Any]]) -> None:
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
 def _meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
@@ -250,7 +249,7 @@ def train_bc(
     def write(d: Path) -> None:
         save_model(model, d / "model.zip")
         (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
-        _write_csv(d / "curve.csv", BC_FIELDS, rows)
+        write_curve(d / "curve.csv", rows, BC_FIELDS)
         (d / TIMING_FILE).write_text(json.dumps({"wall_s": round(wall, 2)}) + "\n")
 
     write_into(Path(out_dir), write)
@@ -297,24 +296,7 @@ class RLCurveLogger(BaseCallback):
 
 def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
     """The RL corrector's files into the existing folder ``d``."""
-    save_model(model, d / "model.zip")
-    venv = model.get_env()
-    if isinstance(venv, VecNormalize):
-        venv.save(str(d / "vecnormalize.pkl"))
-    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
-    _write_csv(d / "curve.csv", RL_FIELDS, rows)
-    steps = int(meta["timesteps"])
-    (d / TIMING_FILE).write_text(
-        json.dumps({"wall_s": round(wall, 2), "steps_per_s": round(steps / max(wall, 1e-9), 1)}) + "\n"
-    )
-
-
-def _read_rows(path: Path) -> list[dict[str, Any]]:
-    if not path.exists():
-        return []
-    with path.open() as f:
-        return [{k: (int(float(v)) if k in ("update", "timesteps", "episodes") else float(v))
-                 for k, v in r.items()} for r in csv.DictReader(f)]  # fmt: skip
+    save_run(d, model, meta, rows, wall, RL_FIELDS)
 
 
 def train_rl(
@@ -355,12 +337,7 @@ def train_rl(
     rows: list[dict[str, Any]] = []
     wall_offset, done = 0.0, 0
     if resume and (ckpt / "model.zip").exists():
-        if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
-            venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
-        model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
-        rows = _read_rows(ckpt / "curve.csv")
-        wall_offset = float(json.loads((ckpt / TIMING_FILE).read_text())["wall_s"])
-        done = int(json.loads((ckpt / "meta.json").read_text())["timesteps"])
+        model, venv, rows, wall_offset, done = resume_run(ckpt, venv)
     else:
         model = make_corrector_ppo(venv, params, rl.seed)
         bc = PPO.load(bc_dir / "model.zip", device="cpu")
@@ -382,6 +359,5 @@ def train_rl(
         )
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
-    write_into(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))
-    shutil.rmtree(ckpt, ignore_errors=True)
+    finish_run(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))
     return {**meta, "wall_s": round(wall, 2), "steps_per_s": round(meta["timesteps"] / max(wall, 1e-9), 1)}

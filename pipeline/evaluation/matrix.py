@@ -42,9 +42,9 @@ from pipeline.control.composed import ComposedController, Corrector, teacher_ora
 from pipeline.errors import JumpError
 from pipeline.experts.policy import load_experts
 from pipeline.robot import state as S
+from pipeline.task.disturbance import check_disturbance
 
 VARIANTS = ("hard", "teacher", "bc", "rl")
-DISTURBANCES = ("none", "table2")
 
 
 def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | None) -> Corrector | None:
@@ -84,8 +84,7 @@ def evaluate(
     ``points``: the foot's ``start_xy``, ``takeoff_xy`` and first ``land_xy`` (N, 2; NaN if none)."""
     if variant not in VARIANTS:
         raise JumpError(f"unknown variant {variant!r}; expected one of {', '.join(VARIANTS)}")
-    if disturb not in DISTURBANCES:
-        raise JumpError(f"unknown disturbance {disturb!r}; expected one of {', '.join(DISTURBANCES)}")
+    check_disturbance(disturb)
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     if cycles < 1:

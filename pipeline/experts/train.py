@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -36,13 +35,12 @@ from pipeline.experts.banks import make_bank, make_chain_bank
 from pipeline.experts.policy import Expert
 from pipeline.experts.ppo import UpdateThreads, configure_torch, make_ppo
 from pipeline.io.artifacts import (
-    TIMING_FILE,
     atomic_dir_write,
+    finish_run,
     read_curve,
     read_wall_s,
-    save_model,
-    write_curve,
-    write_into,
+    resume_run,
+    save_run,
 )
 from pipeline.robot import state as S
 from pipeline.task.rewards import term_names
@@ -243,19 +241,7 @@ class CurveLogger(BaseCallback):
 def save_expert_files(
     d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall_s: float
 ) -> None:
-    save_model(model, d / "model.zip")
-    venv = model.get_env()
-    if isinstance(venv, VecNormalize):
-        venv.save(str(d / "vecnormalize.pkl"))
-    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
-    write_curve(d / "curve.csv", rows, curve_fields())
-    timing = {
-        "wall_s": round(wall_s, 2),
-        "timesteps": int(meta["timesteps"]),
-        "steps_per_s": round(meta["timesteps"] / max(wall_s, 1e-9), 1),
-        "updates": [[r["update"], r["timesteps"], r["wall_s"], r["sps"]] for r in rows if "sps" in r],
-    }
-    (d / TIMING_FILE).write_text(json.dumps(timing) + "\n")
+    save_run(d, model, meta, rows, wall_s, curve_fields())
 
 
 def stale_checkpoint(out_dir: Path, params: Params, phase: str, *, repeat: bool = False) -> bool:
@@ -442,12 +428,7 @@ def _train_leg(
         old = json.loads((ckpt / "meta.json").read_text())
         if old.get("params_hash") != meta["params_hash"]:
             raise JumpError(f"checkpoint in {ckpt} was made with other params; train without --resume")
-        if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
-            venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
-        model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
-        rows = read_curve(ckpt / "curve.csv")
-        wall_offset = read_wall_s(ckpt)
-        done = int(old["timesteps"])
+        model, venv, rows, wall_offset, done = resume_run(ckpt, venv)
     elif init_from is not None:
         old = json.loads((init_from / "meta.json").read_text())
         if isinstance(venv, VecNormalize) and (init_from / "vecnormalize.pkl").exists():
@@ -491,9 +472,5 @@ def _train_leg(
     def write(d: Path) -> None:
         save_expert_files(d, model, meta, rows, wall)
 
-    # the finished expert: files replaced atomically, the checkpoint dropped
-    for name in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", TIMING_FILE):
-        (out_dir / name).unlink(missing_ok=True)
-    write_into(out_dir, write)
-    shutil.rmtree(ckpt, ignore_errors=True)
+    finish_run(out_dir, write)  # the finished expert: files replaced whole, the checkpoint dropped
     return {**meta, "wall_s": round(wall, 2)}

@@ -116,3 +116,57 @@ def read_curve(path: Path) -> list[dict[str, Any]]:
             }
             for r in csv.DictReader(f)
         ]
+
+
+#: the files of a finished PPO run (an expert or the RL corrector) besides the extra ones it keeps
+RUN_FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", TIMING_FILE)
+
+
+def save_run(
+    d: Path,
+    model: Any,
+    meta: dict[str, Any],
+    rows: list[dict[str, Any]],
+    wall_s: float,
+    fields: tuple[str, ...],
+) -> None:
+    """A PPO run's files into the existing folder ``d``: ``model.zip`` (byte-stable), the env's
+    ``vecnormalize.pkl`` when it normalises, ``meta.json``, ``curve.csv`` (columns ``fields``, one row
+    per update) and ``timing.json`` (wall time, steps/s and, when the rows time each update, those)."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    save_model(model, d / "model.zip")
+    venv = model.get_env()
+    if isinstance(venv, VecNormalize):
+        venv.save(str(d / "vecnormalize.pkl"))
+    (d / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    write_curve(d / "curve.csv", rows, fields)
+    timing = {
+        "wall_s": round(wall_s, 2),
+        "timesteps": int(meta["timesteps"]),
+        "steps_per_s": round(meta["timesteps"] / max(wall_s, 1e-9), 1),
+        "updates": [[r["update"], r["timesteps"], r["wall_s"], r["sps"]] for r in rows if "sps" in r],
+    }
+    (d / TIMING_FILE).write_text(json.dumps(timing) + "\n")
+
+
+def resume_run(ckpt: Path, venv: Any) -> tuple[Any, Any, list[dict[str, Any]], float, int]:
+    """Load the checkpoint folder ``ckpt`` onto ``venv`` (its observation/return statistics too):
+    ``(model, venv, curve rows, wall time so far, timesteps done)``."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    if isinstance(venv, VecNormalize) and (ckpt / "vecnormalize.pkl").exists():
+        venv = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv.venv)
+    model = PPO.load(ckpt / "model.zip", env=venv, device="cpu")
+    done = int(json.loads((ckpt / "meta.json").read_text())["timesteps"])
+    return model, venv, read_curve(ckpt / "curve.csv"), read_wall_s(ckpt), done
+
+
+def finish_run(out_dir: Path, write: Any) -> None:
+    """Replace a run's files in ``out_dir`` by what ``write(tmp)`` writes (each file moved into place
+    whole) and drop its resume checkpoint."""
+    for name in RUN_FILES:
+        (out_dir / name).unlink(missing_ok=True)
+    write_into(out_dir, write)
+    shutil.rmtree(out_dir / "checkpoint", ignore_errors=True)

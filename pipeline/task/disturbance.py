@@ -7,7 +7,34 @@ from __future__ import annotations
 import numpy as np
 
 from pipeline.config import Params
+from pipeline.errors import JumpError
 from pipeline.robot.state import quat_to_rpy, rpy_to_quat
+
+#: the start disturbances a jump cycle can have: none, or the paper's Table 2 errors (x a scale)
+DISTURBANCES: tuple[str, ...] = ("none", "table2")
+
+
+def check_disturbance(name: str) -> str:
+    """``name`` if it is one of :data:`DISTURBANCES` (one clear error otherwise)."""
+    if name not in DISTURBANCES:
+        raise JumpError(f"unknown disturbance {name!r}; expected one of {', '.join(DISTURBANCES)}")
+    return name
+
+
+def disturb_starts(
+    rngs: list[np.random.Generator],
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    params: Params,
+    scale: float | tuple[float, float],
+) -> tuple[np.ndarray, np.ndarray]:
+    """Table 2 errors added to n start states (qpos (n, 13), qvel (n, 12)), env i's drawn from its
+    own ``rngs[i]`` (so a start does not depend on the others); ``scale`` multiplies the errors, a
+    (low, high) pair draws the factor per start."""
+    scales = [r.uniform(*scale) if isinstance(scale, tuple | list) else scale for r in rngs]
+    parts = [sample_disturbance(r, 1, params, k) for r, k in zip(rngs, scales, strict=True)]
+    dq, drpy, dv = (np.concatenate([p[j] for p in parts]) for j in range(3))
+    return apply_disturbance(qpos, qvel, dq, drpy, dv)
 
 
 def sample_disturbance(
