@@ -137,7 +137,7 @@ def release_corrector(src: Path, dst: Path) -> None:
         "",
         "SB3 PPO policies (pipeline/corrector/net.py: transition encoder on [a_diff, s_switch], robot-state",
         "encoder on [a_select, s_t], action model -> a_trans), open with `PPO.load(.../model.zip)` or",
-        "`pipeline.corrector.load_corrector`; judge with",
+        "`pipeline.corrector.net.load_corrector`; judge with",
         "`jump evaluate --controller models/release --variant bc|rl --disturb none|table2 --seed 1`.",
         "",
     ]
