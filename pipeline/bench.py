@@ -330,7 +330,7 @@ def corrector_throughput(
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from pipeline.corrector.env import CorrectorEnv
-    from pipeline.corrector.train import make_corrector_ppo
+    from pipeline.corrector.net import make_corrector_ppo
     from pipeline.experts.policy import load_experts
     from pipeline.experts.ppo import configure_torch
 

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.corrector.train import dataset_roots, train_bc
+from pipeline.corrector.bc import dataset_roots, train_bc
 from pipeline.experts.policy import load_experts
 
 

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import load_params
-from pipeline.corrector.train import train_rl
+from pipeline.corrector.rl import train_rl
 from pipeline.experts.policy import load_experts
 
 

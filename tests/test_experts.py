@@ -275,3 +275,26 @@ def test_select_keeps_the_best_validation_policy(tmp_path):
     assert chosen["validation_success"] == max(scores)
     again = phase_figures("pushoff", load_expert(tmp_path / "pushoff"), p, 12, 4000, None)
     assert again["success_rate"] == chosen["validation_success"]
+
+
+def test_select_survives_a_resume(tmp_path, params_file):
+    """A run killed after a checkpoint and resumed selects over the whole run: the scores from
+    before the kill are in the written expert's ``selected`` (one per update, plus the last)."""
+    import yaml
+
+    raw = yaml.safe_load(params_file.read_text())
+    raw["train"]["select"] = {"phases": ["pushoff"], "every": 1, "episodes": 12, "seed": 4000}
+    pf = tmp_path / "params.yaml"
+    pf.write_text(yaml.safe_dump(raw, sort_keys=False))
+    out = tmp_path / "pushoff"
+    cmd = ["train-expert", "pushoff", "--timesteps", "7680", "--finetune-timesteps", "0", "--num-envs", "10"]
+    cmd += ["--checkpoint-every", "1", "--out", str(out), "--params", str(pf)]
+    killed_at = kill_after_checkpoint([JUMP, *cmd], out / "checkpoint" / "meta.json", 1920)
+    assert 0 < killed_at < 7680
+    jump(*cmd, "--resume")
+    chosen = json.loads((out / "meta.json").read_text())["selected"]
+    steps = [t for t, _ in chosen["validation"]]
+    assert steps[: killed_at // 640] == [640 * k for k in range(1, killed_at // 640 + 1)]  # before the kill
+    assert len(steps) == 7680 // 640 + 1  # every update of the whole run, and the last policy
+    best = max(s for _, s in chosen["validation"])
+    assert chosen["validation_success"] == pytest.approx(best, abs=1e-4)

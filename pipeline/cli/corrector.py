@@ -51,7 +51,7 @@ def bc_cmd(
 ) -> None:
     """Behaviour cloning of the teacher label on the harvested LeRobot datasets."""
     from pipeline.config import load_params
-    from pipeline.corrector.train import dataset_roots, train_bc
+    from pipeline.corrector.bc import dataset_roots, train_bc
     from pipeline.experts.policy import load_experts
 
     p = load_params(params)
@@ -89,7 +89,7 @@ def rl_cmd(
 ) -> None:
     """PPO fine-tuning of the corrector on disturbed jump cycles (Table 2 x corrector.rl.disturb_scale)."""
     from pipeline.config import load_params
-    from pipeline.corrector.train import train_rl
+    from pipeline.corrector.rl import train_rl
     from pipeline.experts.policy import load_experts
 
     p = load_params(params)

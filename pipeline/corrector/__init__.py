@@ -1,5 +1,6 @@
 """The skill-transition corrector: its inputs (:mod:`.obs`), network (:mod:`.net`), search
-teacher (:mod:`.search`), RL env (:mod:`.env`) and training (:mod:`.train`)."""
+teacher (:mod:`.search`), RL env (:mod:`.env`), behaviour cloning (:mod:`.bc`) and PPO
+fine-tuning (:mod:`.rl`)."""
 
 from pipeline.corrector.net import TransitionFeatures
 

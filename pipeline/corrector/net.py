@@ -15,7 +15,8 @@ applies ``clip(a_select + a_trans, -1, 1)`` inside the windows only.
 The network is an SB3 ``ActorCriticPolicy``: :class:`TransitionFeatures` is its features extractor
 (the two encoders, plus fixed input normalisation stored as buffers, so the weights carry it), the
 policy's ``mlp_extractor`` + ``action_net`` are the action model. The same ``model.zip`` goes from
-behaviour cloning to PPO fine-tuning (both in pipeline/corrector/train.py) with no conversion, and
+behaviour cloning (pipeline/corrector/bc.py) to PPO fine-tuning (pipeline/corrector/rl.py) with no
+conversion, and
 ``PPO.load`` opens it.
 """
 
@@ -28,10 +29,11 @@ from typing import Any
 import numpy as np
 import torch
 from gymnasium import spaces
+from stable_baselines3 import PPO
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
-from pipeline.config import CorrectorNetConfig
+from pipeline.config import CorrectorNetConfig, Params
 from pipeline.control.composed import CorrectorInput
 from pipeline.corrector.obs import TRANS_DIM, obs_dim, obs_from_input
 from pipeline.errors import JumpError
@@ -142,3 +144,19 @@ def load_corrector(path: str | Path) -> NetworkCorrector:
     if model.observation_space.shape != (want,):
         raise JumpError(f"{d}: the network takes {model.observation_space.shape} inputs, meta says {want}")
     return NetworkCorrector(model, meta)
+
+
+def make_corrector_ppo(env: Any, params: Params, seed: int) -> PPO:
+    """SB3 PPO with the corrector network as its policy (``corrector.net``, ``corrector.rl.ppo``)."""
+    p = params.corrector.rl.ppo
+    return PPO(
+        "MlpPolicy",
+        env,
+        **p.sb3_kwargs(),
+        use_sde=p.use_sde,
+        sde_sample_freq=p.sde_sample_freq,
+        policy_kwargs=policy_kwargs(params.corrector.net),
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
@@ -161,6 +162,18 @@ class BestOnValidation(BaseCallback):
         return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
                 "validation": self.history, "episodes": self.cfg.episodes, "seed": self.cfg.seed}  # fmt: skip
 
+    STATE_FILE = "select.pt"
+
+    def save_state(self, d: Path) -> None:
+        """The selection so far (the best policy, its statistics, the scores) into a checkpoint."""
+        torch.save({"updates": self.updates, "best": self.best, "history": self.history}, d / self.STATE_FILE)
+
+    def load_state(self, d: Path) -> None:
+        """Go on with the selection a checkpoint holds (a resumed run selects over the whole run)."""
+        if (d / self.STATE_FILE).exists():
+            s = torch.load(d / self.STATE_FILE, weights_only=False)
+            self.updates, self.best, self.history = s["updates"], s["best"], s["history"]
+
 
 class CurveLogger(BaseCallback):
     """Per PPO update: the rollout's mean step reward, each reward term, episode stats, SPS, to a CSV
@@ -176,8 +189,10 @@ class CurveLogger(BaseCallback):
         checkpoint_every: int,
         meta: dict[str, Any],
         progress: Any = None,
+        extra: Any = None,
     ) -> None:
         super().__init__()
+        self.extra = extra  # writes more state into each checkpoint folder (``extra(dir)``)
         self.out_dir = out_dir
         self.rows = rows
         self.wall_offset = wall_offset
@@ -234,8 +249,13 @@ class CurveLogger(BaseCallback):
         meta = {**self.meta, "timesteps": self.num_timesteps}
         atomic_dir_write(
             self.out_dir / "checkpoint",
-            lambda d: save_expert_files(d, self.model, meta, self.rows, self.wall()),
+            lambda d: self._write_checkpoint(d, meta),
         )
+
+    def _write_checkpoint(self, d: Path, meta: dict[str, Any]) -> None:
+        save_expert_files(d, self.model, meta, self.rows, self.wall())
+        if self.extra is not None:
+            self.extra(d)
 
 
 def save_expert_files(
@@ -424,11 +444,13 @@ def _train_leg(
     venv = make_train_env(params, phase, seed, num_envs, start_bank)
     rows: list[dict[str, Any]] = []
     wall_offset = 0.0
+    resumed = False
     if resume and (ckpt / "model.zip").exists():
         old = json.loads((ckpt / "meta.json").read_text())
         if old.get("params_hash") != meta["params_hash"]:
             raise JumpError(f"checkpoint in {ckpt} was made with other params; train without --resume")
         model, venv, rows, wall_offset, done = resume_run(ckpt, venv)
+        resumed = True
     elif init_from is not None:
         old = json.loads((init_from / "meta.json").read_text())
         if isinstance(venv, VecNormalize) and (init_from / "vecnormalize.pkl").exists():
@@ -446,6 +468,13 @@ def _train_leg(
     from stable_baselines3.common.logger import configure
 
     model.set_logger(configure(str(out_dir / "sb3_log"), ["csv"]))
+    sel = params.train.select
+    best = None
+    if sel is not None and phase in sel.phases:
+        vb = val_bank if val_bank is not None else start_bank
+        best = BestOnValidation(phase, params, sel, vb, params.phase(phase).heading_frame)
+        if resumed:
+            best.load_state(ckpt)
     cb = CurveLogger(
         out_dir=out_dir,
         rows=rows,
@@ -453,15 +482,13 @@ def _train_leg(
         checkpoint_every=params.train.checkpoint_every,
         meta=meta,
         progress=progress,
+        extra=best.save_state if best is not None else None,
     )
     remaining = total_timesteps - done
-    sel = params.train.select
-    best = None
-    if sel is not None and phase in sel.phases:
-        vb = val_bank if val_bank is not None else start_bank
-        best = BestOnValidation(phase, params, sel, vb, params.phase(phase).heading_frame)
     if remaining > 0:
-        cbs = [cb, *([best] if best else []), UpdateThreads(ppo.update_threads)]  # scored on 1 thread
+        # the selection scores before the checkpoint is written (so a checkpoint holds its score),
+        # on 1 thread
+        cbs = [*([best] if best else []), cb, UpdateThreads(ppo.update_threads)]
         model.learn(remaining, callback=cbs, reset_num_timesteps=done == 0)
     if best is not None:
         best.check()  # the last policy competes too

@@ -1,5 +1,5 @@
-"""Training the corrector: behaviour cloning on the harvested LeRobot datasets, then PPO fine-tuning
-in :class:`pipeline.corrector.env.CorrectorEnv`. Both write a corrector folder::
+"""Training the corrector: behaviour cloning here (:func:`train_bc`), PPO fine-tuning in
+:mod:`pipeline.corrector.rl`. Both write a corrector folder::
 
     model.zip     SB3 PPO (the corrector network, pipeline/corrector/net.py), opened by PPO.load
     meta.json     stage, max_correction, extra_inputs, seeds, sizes, (BC) validation losses
@@ -25,60 +25,24 @@ from typing import Any
 
 import numpy as np
 import torch
-from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
-from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from pipeline.config import TRANSITIONS, Params
 from pipeline.corrector.env import CorrectorEnv
-from pipeline.corrector.net import action_mean, policy_kwargs
+from pipeline.corrector.net import action_mean, make_corrector_ppo
 from pipeline.corrector.obs import corrector_obs
 from pipeline.data import keys as K
 from pipeline.errors import JumpError
-from pipeline.experts.ppo import UpdateThreads, configure_torch
 from pipeline.io.artifacts import (
     TIMING_FILE,
-    atomic_dir_write,
-    finish_run,
-    resume_run,
     save_model,
-    save_run,
     write_curve,
     write_into,
 )
 
 BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
-RL_FIELDS = (
-    "update",
-    "timesteps",
-    "reward_mean",
-    "reward_norm",
-    "success_rate",
-    "fall_rate",
-    "ep_len_mean",
-    "episodes",
-    "in_window_share",
-    *(f"correction_abs_mean/{t}" for t in TRANSITIONS),
-)
 
 
-def make_corrector_ppo(env: Any, params: Params, seed: int) -> PPO:
-    """SB3 PPO with the corrector network as its policy (``corrector.net``, ``corrector.rl.ppo``)."""
-    p = params.corrector.rl.ppo
-    return PPO(
-        "MlpPolicy",
-        env,
-        **p.sb3_kwargs(),
-        use_sde=p.use_sde,
-        sde_sample_freq=p.sde_sample_freq,
-        policy_kwargs=policy_kwargs(params.corrector.net),
-        seed=seed,
-        device="cpu",
-        verbose=0,
-    )
-
-
-def _meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
+def corrector_meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
     net = params.corrector.net
     return {
         "stage": stage,
@@ -93,7 +57,6 @@ def _meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]
     }
 
 
-# --------------------------------------------------------------------------- behaviour cloning
 def dataset_roots(data_root: Path, search_root: Path | None = None) -> list[Path]:
     """The BC datasets: ``data_root/{t31,t12,t23}`` and, when given, the search labels
     ``search_root/start`` (pipeline/corrector/search.py)."""
@@ -230,7 +193,7 @@ def train_bc(
         if progress is not None:
             progress(epoch, row)
     last = rows[-1]
-    meta = _meta(
+    meta = corrector_meta(
         params,
         "bc",
         seed,
@@ -254,110 +217,3 @@ def train_bc(
 
     write_into(Path(out_dir), write)
     return {**meta, "wall_s": round(wall, 2)}
-
-
-# --------------------------------------------------------------------------- RL fine-tuning
-class RLCurveLogger(BaseCallback):
-    """Per PPO update: the env's cycle stats to the curve rows; a checkpoint every few updates."""
-
-    def __init__(self, *, out_dir: Path, rows: list[dict[str, Any]], wall_offset: float, every: int,
-                 meta: dict[str, Any], progress: Any = None) -> None:  # fmt: skip
-        super().__init__()
-        self.out_dir, self.rows, self.every, self.meta, self.progress = out_dir, rows, every, meta, progress
-        self.wall_offset = wall_offset
-        self._t0 = time.perf_counter()
-
-    def wall(self) -> float:
-        return self.wall_offset + time.perf_counter() - self._t0
-
-    def _on_step(self) -> bool:
-        return True
-
-    def _on_training_start(self) -> None:
-        self.training_env.unwrapped.stats.clear()
-
-    def _on_rollout_end(self) -> None:
-        env: CorrectorEnv = self.training_env.unwrapped
-        s = env.stats.summary()
-        env.stats.clear()
-        row = {"update": len(self.rows) + 1, "timesteps": self.num_timesteps, **s}
-        self.rows.append(row)
-        best = max(r["reward_mean"] for r in self.rows) or 1.0
-        for r in self.rows:
-            r["reward_norm"] = r["reward_mean"] / best
-        if self.progress is not None:
-            self.progress(self.num_timesteps, row)
-        if row["update"] % self.every == 0:
-            meta, wall = {**self.meta, "timesteps": self.num_timesteps}, self.wall()
-            atomic_dir_write(
-                self.out_dir / "checkpoint", lambda d: _write_rl(d, self.model, meta, self.rows, wall)
-            )
-
-
-def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
-    """The RL corrector's files into the existing folder ``d``."""
-    save_run(d, model, meta, rows, wall, RL_FIELDS)
-
-
-def train_rl(
-    bc_dir: Path,
-    experts: dict[int, Any],
-    params: Params,
-    out_dir: Path,
-    *,
-    total_timesteps: int,
-    resume: bool = False,
-    progress: Any = None,
-) -> dict[str, Any]:
-    """PPO fine-tuning of the BC corrector in ``bc_dir``; writes the corrector folder ``out_dir``.
-    With ``resume``, continues from ``out_dir/checkpoint`` when it exists."""
-    if total_timesteps <= 0:
-        raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
-    bc_dir, out_dir = Path(bc_dir), Path(out_dir)
-    if not (bc_dir / "model.zip").exists():
-        raise JumpError(f"no BC corrector at {bc_dir} (run `jump train-corrector bc` first)")
-    configure_torch()
-    rl = params.corrector.rl
-    env = CorrectorEnv(
-        experts,
-        params,
-        num_envs=rl.num_envs,
-        seed=rl.seed,
-        disturb="table2",
-        disturb_scale=tuple(rl.disturb_scale),
-    )
-    venv: Any = VecMonitor(env)
-    if rl.ppo.norm_reward:
-        venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=rl.ppo.gamma)
-    ckpt = out_dir / "checkpoint"
-    bc_meta = json.loads((bc_dir / "meta.json").read_text())
-    meta = _meta(params, "rl", rl.seed, init_from=str(bc_dir), bc_val_loss=bc_meta.get("val_loss"),
-                 disturb_scale=list(rl.disturb_scale), imitation_weight=rl.imitation_weight,
-                 success_bonus=rl.success_bonus, total_timesteps=total_timesteps)  # fmt: skip
-    rows: list[dict[str, Any]] = []
-    wall_offset, done = 0.0, 0
-    if resume and (ckpt / "model.zip").exists():
-        model, venv, rows, wall_offset, done = resume_run(ckpt, venv)
-    else:
-        model = make_corrector_ppo(venv, params, rl.seed)
-        bc = PPO.load(bc_dir / "model.zip", device="cpu")
-        weights = {k: v for k, v in bc.policy.state_dict().items() if k != "log_std"}
-        missing, unexpected = model.policy.load_state_dict(weights, strict=False)
-        if unexpected or set(missing) - {"log_std"}:
-            raise JumpError(
-                f"{bc_dir}: the BC network does not match corrector.net ({missing or unexpected})"
-            )
-        with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
-            model.policy.log_std.fill_(params.corrector.net.log_std_init)
-    cb = RLCurveLogger(out_dir=out_dir, rows=rows, wall_offset=wall_offset, every=rl.checkpoint_every,
-                       meta=meta, progress=progress)  # fmt: skip
-    if total_timesteps > done:
-        model.learn(
-            total_timesteps - done,
-            callback=[cb, UpdateThreads(rl.ppo.update_threads)],
-            reset_num_timesteps=done == 0,
-        )
-    meta = {**meta, "timesteps": int(model.num_timesteps)}
-    wall = cb.wall()
-    finish_run(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))
-    return {**meta, "wall_s": round(wall, 2), "steps_per_s": round(meta["timesteps"] / max(wall, 1e-9), 1)}
