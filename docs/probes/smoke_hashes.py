@@ -1,8 +1,12 @@
-"""Smoke-profile dvc repro of a source tree; prints the md5 of every stage output (dvc.lock)."""
+"""Smoke-profile dvc repro of a source tree; prints the md5 of every stage output (dvc.lock).
+
+Usage: .venv/bin/python docs/probes/smoke_hashes.py SRC_TREE WORK_DIR > hashes.txt; run it on the
+code before and after a refactor and diff the two lists (bench outputs are timings: they differ)."""
 import os, shutil, subprocess, sys, yaml
 from pathlib import Path
+REPO = Path(__file__).resolve().parents[2]
 src, dst = Path(sys.argv[1]), Path(sys.argv[2])
-sys.path.insert(0, "/work/main")
+sys.path.insert(0, str(REPO))
 from tests.test_pipeline_smoke import SMOKE, merge
 shutil.rmtree(dst, ignore_errors=True)
 files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard", "-z"], cwd=src,
@@ -14,7 +18,7 @@ for rel in filter(None, files):
 raw = yaml.safe_load((dst / "params.yaml").read_text())
 (dst / "params.yaml").write_text(yaml.safe_dump(merge(raw, SMOKE), sort_keys=False))
 env = {**os.environ, "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
-       "GIT_COMMITTER_EMAIL": "t@t", "PATH": "/work/main/.venv/bin:" + os.environ["PATH"],
+       "GIT_COMMITTER_EMAIL": "t@t", "PATH": str(REPO / ".venv" / "bin") + ":" + os.environ["PATH"],
        "HF_HUB_OFFLINE": "1", "MUJOCO_GL": "egl"}
 for cmd in (["git", "init", "-q"], ["git", "add", "-A"], ["git", "commit", "-qm", "s", "--no-gpg-sign"]):
     subprocess.run(cmd, cwd=dst, check=True, capture_output=True, env=env)
