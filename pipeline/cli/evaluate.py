@@ -27,42 +27,31 @@ def rollout_cmd(
 
     from pipeline.config import load_params
     from pipeline.control.composed import ComposedController
+    from pipeline.control.rollout import SwitchLog, Trajectory, record_fields, rollout
     from pipeline.experts.policy import load_experts
 
     p = load_params(params)
     if envs <= 0 or seconds <= 0:
         raise JumpError("--envs and --seconds must be > 0")
     ctl = ComposedController(load_experts(controller), p, num_envs=envs, seed=seed, disturb=disturb)
-    keys = (
-        "state",
-        "phase",
-        "a_select",
-        "a_final",
-        "a_trans",
-        "active",
-        "win_open",
-        "top",
-        "foot",
-        "fall",
+    traj = Trajectory(
+        record_fields(
+            "state", "phase", "a_select", "a_final", "a_trans", "active", "win_open", "top", "foot", "fall"
+        )
     )
-    rec: dict[str, list] = {k: [] for k in keys}
-    switches = []
-    for t in range(int(round(seconds / p.env.control_dt))):
-        r = ctl.step()
-        for k in keys:
-            rec[k].append(getattr(r, k))
-        for i in np.flatnonzero(r.switched >= 0):
-            switches.append((t, int(i), int(r.switched[i])))
+    log = SwitchLog()
+    rollout(ctl, [traj, log], max_steps=int(round(seconds / p.env.control_dt)))
+    rec, switches = traj.arrays(), log.rows
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp.npz")
     np.savez_compressed(
         tmp,
         dt=p.env.control_dt,
         switches=np.array(switches).reshape(-1, 3),
-        **{k: np.stack(v) for k, v in rec.items()},
+        **rec,
     )
     tmp.replace(out)
-    console.print(f"{len(switches)} switches, {int(np.stack(rec['fall']).any(0).sum())} falls -> {out}")
+    console.print(f"{len(switches)} switches, {int(rec['fall'].any(0).sum())} falls -> {out}")
 
 
 @app.command("evaluate")

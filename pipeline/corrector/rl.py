@@ -6,13 +6,11 @@ the BC weights (exploration from ``net.log_std_init``), resumes from its checkpo
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 from typing import Any
 
 import torch
 from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from pipeline.config import TRANSITIONS, Params
@@ -20,13 +18,8 @@ from pipeline.corrector.bc import corrector_meta
 from pipeline.corrector.env import CorrectorEnv
 from pipeline.corrector.net import make_corrector_ppo
 from pipeline.errors import JumpError
-from pipeline.experts.ppo import UpdateThreads, configure_torch
-from pipeline.io.artifacts import (
-    atomic_dir_write,
-    finish_run,
-    resume_run,
-    save_run,
-)
+from pipeline.experts.ppo import UpdateLogger, UpdateThreads, configure_torch
+from pipeline.io.artifacts import finish_run, resume_run, save_run
 
 RL_FIELDS = (
     "update",
@@ -40,43 +33,6 @@ RL_FIELDS = (
     "in_window_share",
     *(f"correction_abs_mean/{t}" for t in TRANSITIONS),
 )
-
-
-class RLCurveLogger(BaseCallback):
-    """Per PPO update: the env's cycle stats to the curve rows; a checkpoint every few updates."""
-
-    def __init__(self, *, out_dir: Path, rows: list[dict[str, Any]], wall_offset: float, every: int,
-                 meta: dict[str, Any], progress: Any = None) -> None:  # fmt: skip
-        super().__init__()
-        self.out_dir, self.rows, self.every, self.meta, self.progress = out_dir, rows, every, meta, progress
-        self.wall_offset = wall_offset
-        self._t0 = time.perf_counter()
-
-    def wall(self) -> float:
-        return self.wall_offset + time.perf_counter() - self._t0
-
-    def _on_step(self) -> bool:
-        return True
-
-    def _on_training_start(self) -> None:
-        self.training_env.unwrapped.stats.clear()
-
-    def _on_rollout_end(self) -> None:
-        env: CorrectorEnv = self.training_env.unwrapped
-        s = env.stats.summary()
-        env.stats.clear()
-        row = {"update": len(self.rows) + 1, "timesteps": self.num_timesteps, **s}
-        self.rows.append(row)
-        best = max(r["reward_mean"] for r in self.rows) or 1.0
-        for r in self.rows:
-            r["reward_norm"] = r["reward_mean"] / best
-        if self.progress is not None:
-            self.progress(self.num_timesteps, row)
-        if row["update"] % self.every == 0:
-            meta, wall = {**self.meta, "timesteps": self.num_timesteps}, self.wall()
-            atomic_dir_write(
-                self.out_dir / "checkpoint", lambda d: _write_rl(d, self.model, meta, self.rows, wall)
-            )
 
 
 def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
@@ -134,8 +90,15 @@ def train_rl(
             )
         with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
             model.policy.log_std.fill_(params.corrector.net.log_std_init)
-    cb = RLCurveLogger(out_dir=out_dir, rows=rows, wall_offset=wall_offset, every=rl.checkpoint_every,
-                       meta=meta, progress=progress)  # fmt: skip
+    cb = UpdateLogger(
+        out_dir=out_dir,
+        rows=rows,
+        wall_offset=wall_offset,
+        checkpoint_every=rl.checkpoint_every,
+        meta=meta,
+        write=_write_rl,
+        progress=progress,
+    )
     if total_timesteps > done:
         model.learn(
             total_timesteps - done,

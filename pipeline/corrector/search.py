@@ -25,7 +25,8 @@ from typing import Any
 import numpy as np
 
 from pipeline.config import Params
-from pipeline.control.composed import ComposedController, CorrectorInput
+from pipeline.control.composed import ComposedController, CorrectorInput, StepRecord
+from pipeline.control.rollout import rollout
 from pipeline.data import keys as K
 
 #: joints the candidates move (0-based): hip pitch j3, hip roll j4
@@ -115,17 +116,26 @@ def touchdown_offset(
     start window; inf where it fell (or never touched down) first."""
     ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed, disturb=disturb,
                              disturb_scale=scale, corrector=_start_only(offsets))  # fmt: skip
-    out = np.full(num_envs, np.inf)
-    done = np.zeros(num_envs, bool)
-    eps = params.env.foot_contact_eps
-    for _ in range(200):
-        r = ctl.step()
-        td = ~done & ctl.landed & (ctl.sim.foot_min_z() < eps) & ~r.fall
-        out[td] = np.linalg.norm(ctl.sim.kinematics().com_foot_xy()[td], axis=1)
-        done |= td | r.fall | r.blowup
-        if done.all():
-            break
-    return out
+    probe = TouchdownProbe(num_envs, params.env.foot_contact_eps)
+    rollout(ctl, [probe], max_steps=200)
+    return probe.offset
+
+
+class TouchdownProbe:
+    """Each env's horizontal CoM-foot distance at its first touchdown (inf where it fell first)."""
+
+    def __init__(self, n: int, eps: float) -> None:
+        self.offset = np.full(n, np.inf)
+        self.finished = np.zeros(n, bool)
+        self.eps = eps
+
+    def update(self, ctl: ComposedController, r: StepRecord) -> None:
+        td = ~self.finished & ctl.landed & (ctl.sim.foot_min_z() < self.eps) & ~r.fall
+        self.offset[td] = np.linalg.norm(ctl.sim.kinematics().com_foot_xy()[td], axis=1)
+        self.finished |= td | r.fall | r.blowup
+
+    def done(self) -> np.ndarray:
+        return self.finished
 
 
 def search_labels(
@@ -177,38 +187,48 @@ def _frames(
     """Run the labelled starts once and keep the frames while each start's window is active."""
     ctl = ComposedController(experts, params, num_envs=n, seed=seed, disturb="table2", disturb_scale=scale,
                              corrector=_start_only(offsets))  # fmt: skip
-    dt = params.env.control_dt
-    buf: list[dict[str, list]] = [{k: [] for k in K.FEATURES} for _ in range(n)]
-    open_ = np.ones(n, bool)
-    while open_.any():
-        obs = ctl.observe()
-        act = ctl.start_window(obs.active) & open_
-        open_ &= act
-        a_trans = np.zeros((n, 6))
-        a_trans[act] = offsets[act]
-        rec = ctl.apply(obs, a_trans)
+    probe = StartWindowProbe(n, offsets, params.env.control_dt)
+    rollout(ctl, [probe], max_steps=int(ctl.window_steps[0]) + 1)  # the window closes by then
+    eps = []
+    for b in probe.buf:
+        if b[K.STATE]:
+            b[K.DONE][-1] = True
+            eps.append({k: np.asarray(v) for k, v in b.items()})
+    return eps
+
+
+class StartWindowProbe:
+    """The frames of each env while its start's window is active (it closes at takeoff, or at a fall);
+    the label is the env's offset. Done when every env's window has closed."""
+
+    def __init__(self, n: int, offsets: np.ndarray, dt: float) -> None:
+        self.buf: list[dict[str, list]] = [{k: [] for k in K.FEATURES} for _ in range(n)]
+        self.open = np.ones(n, bool)
+        self.offsets = offsets
+        self.dt = dt
+
+    def update(self, ctl: ComposedController, rec: StepRecord) -> None:
+        act = ctl.start_window(rec.active) & self.open
+        self.open &= act
         for i in np.flatnonzero(act):
-            b = buf[i]
+            b = self.buf[i]
             b[K.STATE].append(rec.state[i])
             b[K.S_SWITCH].append(rec.s_switch[i, 0])
-            b[K.TIME_SINCE_SWITCH].append(rec.win_step[i, 0] * dt)
+            b[K.TIME_SINCE_SWITCH].append(rec.win_step[i, 0] * self.dt)
             b[K.ACTION].append(rec.a_final[i])
             b[K.A_OUT].append(rec.a_out[i, 0])
             b[K.A_IN].append(rec.a_in[i, 0])
             b[K.A_DIFF].append(rec.a_diff[i, 0])
             b[K.A_SELECT].append(rec.a_select[i])
-            b[K.TEACHER].append(offsets[i])
+            b[K.TEACHER].append(self.offsets[i])
             b[K.REWARD].append(rec.reward[i])
             b[K.TRANSITION_ID].append(0)
             b[K.DONE].append(False)
             b[K.COMPLETE].append(True)
-        open_ &= ~(rec.fall | rec.blowup)
-    eps = []
-    for b in buf:
-        if b[K.STATE]:
-            b[K.DONE][-1] = True
-            eps.append({k: np.asarray(v) for k, v in b.items()})
-    return eps
+        self.open &= ~(rec.fall | rec.blowup)
+
+    def done(self) -> np.ndarray:
+        return ~self.open
 
 
 def write_search_dataset(

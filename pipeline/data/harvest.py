@@ -21,7 +21,8 @@ from typing import Any
 import numpy as np
 
 from pipeline.config import PHASE_NAMES, TRANSITION_PHASES, TRANSITIONS, Params
-from pipeline.control.composed import ComposedController
+from pipeline.control.composed import ComposedController, StepRecord
+from pipeline.control.rollout import rollout
 from pipeline.data import keys as K
 from pipeline.data.datasets import feature_table, write_dataset
 from pipeline.errors import JumpError
@@ -31,34 +32,27 @@ from pipeline.experts.policy import load_experts
 PHASE_LABELS = {1: "push-off", 2: "flight", 3: "landing"}
 
 
-def collect_windows(
-    experts: dict[int, Any],
-    params: Params,
-    *,
-    windows: int = 100,
-    num_envs: int = 100,
-    seed: int = 0,
-    max_steps: int = 20_000,
-    progress: Callable[[dict[str, int]], None] | None = None,
-) -> tuple[dict[str, list[dict[str, np.ndarray]]], dict[str, Any]]:
-    """Roll the hard-switching controller until every transition has ``windows`` full windows.
+class WindowProbe:
+    """Collects each transition's full windows, frame by frame, from a rollout with respawn: a window
+    cut short by a fall, a blow-up or the same switch again is dropped (``replaced``); the start's
+    t31 window is no transition and is skipped. Done when every transition has ``windows``."""
 
-    Returns ({tid: [episode dict]}, report with counts of replaced windows, falls, steps)."""
-    ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed)
-    dt = params.env.control_dt
-    kept: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in TRANSITIONS}
-    replaced = dict.fromkeys(TRANSITIONS, 0)
-    buf: list[list[dict[str, list] | None]] = [[None] * 3 for _ in range(num_envs)]
-    falls = blowups = 0
-    step = 0
-    while any(len(kept[t]) < windows for t in TRANSITIONS):
-        if step >= max_steps:
-            short = {t: len(v) for t, v in kept.items()}
-            raise JumpError(
-                f"harvest gave up after {max_steps} steps with windows {short} (experts too weak?)"
-            )
-        r = ctl.step()
-        step += 1
+    def __init__(self, ctl: ComposedController, *, windows: int, dt: float) -> None:
+        self.windows = windows
+        self.dt = dt
+        self.kept: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in TRANSITIONS}
+        self.replaced = dict.fromkeys(TRANSITIONS, 0)
+        self.buf: list[list[dict[str, list] | None]] = [[None] * 3 for _ in range(ctl.n)]
+        self.falls = self.blowups = 0
+
+    def counts(self) -> dict[str, int]:
+        return {t: len(v) for t, v in self.kept.items()}
+
+    def done(self) -> bool:
+        return all(len(self.kept[t]) >= self.windows for t in TRANSITIONS)
+
+    def update(self, ctl: ComposedController, r: StepRecord) -> None:
+        buf, kept, dt = self.buf, self.kept, self.dt
         ended = r.fall | r.blowup
         for i, t in zip(*np.nonzero(r.win_open), strict=True):
             if ctl.start_window(t, i):
@@ -66,7 +60,7 @@ def collect_windows(
             b = buf[i][t]
             k = int(r.win_step[i, t])
             if k == 0 and b is not None:  # the same switch again before its window ended: restart it
-                replaced[TRANSITIONS[t]] += 1
+                self.replaced[TRANSITIONS[t]] += 1
                 b = None
             if b is None:
                 b = buf[i][t] = {key: [] for key in K.FEATURES}
@@ -86,20 +80,45 @@ def collect_windows(
             b[K.COMPLETE].append(True)
             name = TRANSITIONS[t]
             if ended[i]:
-                replaced[name] += 1
+                self.replaced[name] += 1
                 buf[i][t] = None
             elif full:
-                if len(kept[name]) < windows:
+                if len(kept[name]) < self.windows:
                     kept[name].append({key: np.asarray(v) for key, v in b.items()})
                 buf[i][t] = None
-        dead = np.flatnonzero(ended)
-        falls += int(r.fall.sum())
-        blowups += int(r.blowup.sum())
-        for i in dead:
+        self.falls += int(r.fall.sum())
+        self.blowups += int(r.blowup.sum())
+        for i in np.flatnonzero(ended):
             buf[i] = [None] * 3
-        ctl.respawn(dead)
+
+
+def collect_windows(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    windows: int = 100,
+    num_envs: int = 100,
+    seed: int = 0,
+    max_steps: int = 20_000,
+    progress: Callable[[dict[str, int]], None] | None = None,
+) -> tuple[dict[str, list[dict[str, np.ndarray]]], dict[str, Any]]:
+    """Roll the hard-switching controller until every transition has ``windows`` full windows.
+
+    Returns ({tid: [episode dict]}, report with counts of replaced windows, falls, steps)."""
+    ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed)
+    dt = params.env.control_dt
+    probe = WindowProbe(ctl, windows=windows, dt=dt)
+
+    def tick(step: int) -> None:
         if progress is not None and step % 20 == 0:
-            progress({t: len(v) for t, v in kept.items()})
+            progress(probe.counts())
+
+    step = 0 if probe.done() else rollout(ctl, [probe], max_steps=max_steps, respawn=True, on_step=tick)
+    if not probe.done():
+        raise JumpError(
+            f"harvest gave up after {max_steps} steps with windows {probe.counts()} (experts too weak?)"
+        )
+    kept, replaced, falls, blowups = probe.kept, probe.replaced, probe.falls, probe.blowups
     report = {
         "seed": seed,
         "num_envs": num_envs,

@@ -38,7 +38,8 @@ from typing import Any
 import numpy as np
 
 from pipeline.config import CYCLE_SECONDS, TRANSITIONS, Params
-from pipeline.control.composed import ComposedController, Corrector, teacher_oracle
+from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
+from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
 from pipeline.experts.policy import load_experts
 from pipeline.robot import state as S
@@ -107,68 +108,24 @@ def evaluate(
         disturb_scale=disturb_scale,
         corrector=corrector,
     )
+    probe = CycleProbe(ctl, params, cycles=cycles)
+    probes: list[Any] = [probe]
+    if record:  # rides first, so ``live`` is the envs' state before this step's update
+        traj = Trajectory(
+            {
+                **record_fields("top"),
+                "h": lambda c, r: r.next_state[:, S.H],
+                **record_fields("phase", "a_final", "a_trans", "qpos"),
+                "live": lambda c, r: ~probe.finished,
+            }
+        )
+        probes.insert(0, traj)
+    rollout(ctl, probes, max_steps=int(round(cycles * max_time / params.env.control_dt)))
     n = episodes
-    eps = params.env.foot_contact_eps
-    done = np.zeros(n, bool)  # finished (success or failure)
-    success = np.zeros(n, bool)
-    completed = np.zeros(n, np.int64)  # cycles completed (t31 window after a 3 -> 1 switch has run)
-    in_cycle = np.zeros(n, np.int64)  # the cycle each env is in (0-based; = 3 -> 1 switches seen)
-    apex = np.full((n, cycles), np.nan)
-    apex[:, 0] = ctl.state[:, S.H]
-    flew = np.zeros((n, cycles), bool)  # took off (1 -> 2) in each cycle
-    start_xy = ctl.sim.kinematics().foot[:, :2].copy()
-    takeoff_xy = np.full((n, 2), np.nan)
-    land_xy = np.full((n, 2), np.nan)
-    jump_max = np.zeros((n, 3))
-    rate_jump = np.zeros((n, 3, 2))  # |delta roll rate|, |delta pitch rate| across each switch
-    prev_a = np.zeros((n, 6))
-    corr_sum = np.zeros((3, 6))
-    corr_n = np.zeros(3)
-    keys = ("top", "h", "phase", "a_final", "a_trans", "qpos", "live")
-    traj: dict[str, list] = {k: [] for k in keys}
-    for _ in range(int(round(cycles * max_time / params.env.control_dt))):
-        r = ctl.step()
-        live = ~done
-        first = r.win_open & (r.win_step == 0) & live[:, None]  # first action after each switch
-        first[:, 0] &= ~ctl.start_window(0)
-        if first.any():
-            jmp = np.linalg.norm(r.a_final - prev_a, axis=1)
-            rates = slice(S.ANG_VEL.start, S.ANG_VEL.start + 2)  # roll rate, pitch rate
-            drate = np.abs(r.next_state[:, rates] - r.state[:, rates])
-            for t in range(3):
-                m = first[:, t]
-                jump_max[m, t] = np.maximum(jump_max[m, t], jmp[m])
-                rate_jump[m, t] = np.maximum(rate_jump[m, t], drate[m])
-        prev_a = r.a_final
-        for t in range(3):
-            m = live & (r.active == t)
-            corr_sum[t] += np.abs(r.a_trans[m]).sum(axis=0)
-            corr_n[t] += m.sum()
-        c = np.minimum(in_cycle, cycles - 1)
-        h = r.next_state[:, S.H]
-        upd = live & (in_cycle < cycles)
-        apex[upd, c[upd]] = np.fmax(apex[upd, c[upd]], h[upd])
-        first_cycle = live & (in_cycle == 0)  # landing figures: the first jump
-        tk = live & (r.switched == 1) & (in_cycle < cycles)
-        flew[tk, in_cycle[tk]] = True
-        takeoff_xy[tk & first_cycle] = r.foot[tk & first_cycle, :2]
-        contact = ctl.sim.foot_min_z() < eps
-        new_land = first_cycle & (ctl.phase == 3) & np.isnan(land_xy[:, 0]) & contact
-        land_xy[new_land] = r.foot[new_land, :2]
-        in_cycle += (r.switched == 0) & live
-        failed = live & (r.fall | r.blowup)
-        completed += live & ctl.cycle_done(r)
-        ok = live & (completed >= cycles)
-        success |= ok
-        done |= failed | ok
-        if record:
-            for k, v in (("top", r.top), ("h", h), ("phase", r.phase), ("a_final", r.a_final)):
-                traj[k].append(np.array(v))
-            traj["a_trans"].append(r.a_trans.copy())
-            traj["live"].append(live.copy())
-            traj["qpos"].append(ctl.sim.qpos.copy())
-        if done.all():
-            break
+    success, apex, flew = probe.success, probe.apex, probe.flew
+    start_xy, takeoff_xy, land_xy = probe.start_xy, probe.takeoff_xy, probe.land_xy
+    jump_max, rate_jump, corr_sum, corr_n = probe.jump_max, probe.rate_jump, probe.corr_sum, probe.corr_n
+    completed = probe.completed
     landed = ~np.isnan(land_xy[:, 0]) & ~np.isnan(takeoff_xy[:, 0])
     dxy = land_xy[landed] - takeoff_xy[landed]
     dst = land_xy[landed] - start_xy[landed]
@@ -208,10 +165,77 @@ def evaluate(
         },
     }
     if record:
-        out["trajectory"] = {k: np.stack(v) for k, v in traj.items()}
+        out["trajectory"] = traj.arrays()
         out["success"] = success
         out["points"] = {"start_xy": start_xy, "takeoff_xy": takeoff_xy, "land_xy": land_xy}
     return out
+
+
+class CycleProbe:
+    """The evaluation's bookkeeping over one rollout of N envs through ``cycles`` jump cycles
+    (:func:`pipeline.control.rollout.rollout`): success, survival, apex per cycle, the first cycle's
+    takeoff and landing points, the jumps across each switch and the mean correction per window.
+    An env is ``finished`` once it succeeded or failed; the probe is done when all are."""
+
+    def __init__(self, ctl: ComposedController, params: Params, *, cycles: int) -> None:
+        n = ctl.n
+        self.cycles = cycles
+        self.eps = params.env.foot_contact_eps
+        self.finished = np.zeros(n, bool)  # finished (success or failure)
+        self.success = np.zeros(n, bool)
+        self.completed = np.zeros(n, np.int64)  # cycles completed (t31 window after a 3 -> 1 switch)
+        self.in_cycle = np.zeros(n, np.int64)  # the cycle each env is in (0-based; 3 -> 1 switches seen)
+        self.apex = np.full((n, cycles), np.nan)
+        self.apex[:, 0] = ctl.state[:, S.H]
+        self.flew = np.zeros((n, cycles), bool)  # took off (1 -> 2) in each cycle
+        self.start_xy = ctl.sim.kinematics().foot[:, :2].copy()
+        self.takeoff_xy = np.full((n, 2), np.nan)
+        self.land_xy = np.full((n, 2), np.nan)
+        self.jump_max = np.zeros((n, 3))
+        self.rate_jump = np.zeros((n, 3, 2))  # |delta roll rate|, |delta pitch rate| across each switch
+        self.prev_a = np.zeros((n, 6))
+        self.corr_sum = np.zeros((3, 6))
+        self.corr_n = np.zeros(3)
+
+    def done(self) -> np.ndarray:
+        return self.finished
+
+    def update(self, ctl: ComposedController, r: StepRecord) -> None:
+        cycles = self.cycles
+        live = ~self.finished
+        first = r.win_open & (r.win_step == 0) & live[:, None]  # first action after each switch
+        first[:, 0] &= ~ctl.start_window(0)
+        if first.any():
+            jmp = np.linalg.norm(r.a_final - self.prev_a, axis=1)
+            rates = slice(S.ANG_VEL.start, S.ANG_VEL.start + 2)  # roll rate, pitch rate
+            drate = np.abs(r.next_state[:, rates] - r.state[:, rates])
+            for t in range(3):
+                m = first[:, t]
+                self.jump_max[m, t] = np.maximum(self.jump_max[m, t], jmp[m])
+                self.rate_jump[m, t] = np.maximum(self.rate_jump[m, t], drate[m])
+        self.prev_a = r.a_final
+        for t in range(3):
+            m = live & (r.active == t)
+            self.corr_sum[t] += np.abs(r.a_trans[m]).sum(axis=0)
+            self.corr_n[t] += m.sum()
+        in_cycle = self.in_cycle
+        c = np.minimum(in_cycle, cycles - 1)
+        h = r.next_state[:, S.H]
+        upd = live & (in_cycle < cycles)
+        self.apex[upd, c[upd]] = np.fmax(self.apex[upd, c[upd]], h[upd])
+        first_cycle = live & (in_cycle == 0)  # landing figures: the first jump
+        tk = live & (r.switched == 1) & (in_cycle < cycles)
+        self.flew[tk, in_cycle[tk]] = True
+        self.takeoff_xy[tk & first_cycle] = r.foot[tk & first_cycle, :2]
+        contact = ctl.sim.foot_min_z() < self.eps
+        new_land = first_cycle & (ctl.phase == 3) & np.isnan(self.land_xy[:, 0]) & contact
+        self.land_xy[new_land] = r.foot[new_land, :2]
+        self.in_cycle += (r.switched == 0) & live
+        failed = live & (r.fall | r.blowup)
+        self.completed += live & ctl.cycle_done(r)
+        ok = live & (self.completed >= cycles)
+        self.success |= ok
+        self.finished |= failed | ok
 
 
 def _xy_stats(name: str, dxy: np.ndarray) -> dict[str, float]:

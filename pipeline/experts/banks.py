@@ -108,6 +108,27 @@ def make_bank(phase: str, params: Params, upstream_dir: str | Path | None = None
     return StartBank(states, chain, meta)
 
 
+class HandoverProbe:
+    """The states in which each env's chain hands over 3 -> 1, its first ``cycles`` times (an env
+    that falls hands over no more). Done when no live env has hand-overs left to give."""
+
+    def __init__(self, n: int, cycles: int) -> None:
+        self.got: list[np.ndarray] = []
+        self.count = np.zeros(n, np.int64)
+        self.cycles = cycles
+        self.more = np.ones(n, bool)
+
+    def update(self, ctl: Any, rec: Any) -> None:
+        m = (rec.switched == 0) & ctl.alive & (self.count < self.cycles)
+        if m.any():
+            self.got.append(rec.next_state[m])
+            self.count[m] += 1
+        self.more = ctl.alive & (self.count < self.cycles)
+
+    def done(self) -> bool:
+        return not self.more.any()
+
+
 def chain_handover_states(
     experts: dict[int, Any],
     params: Params,
@@ -121,19 +142,12 @@ def chain_handover_states(
     in each of the first ``cycles`` jump cycles of n envs (an env that falls hands over no more).
     ``experts``: {1: push-off, 2: flight, 3: landing}. Deterministic for a seed."""
     from pipeline.control.composed import ComposedController
+    from pipeline.control.rollout import rollout
 
     ctl = ComposedController(experts, params, num_envs=n, seed=seed)
-    got: list[np.ndarray] = []
-    count = np.zeros(n, np.int64)
-    steps_per_cycle = round(CYCLE_SECONDS / params.env.control_dt)
-    for _ in range(cycles * steps_per_cycle):
-        rec = ctl.step()
-        m = (rec.switched == 0) & ctl.alive & (count < cycles)
-        if m.any():
-            got.append(rec.next_state[m])
-            count[m] += 1
-        if not (ctl.alive & (count < cycles)).any():
-            break
+    probe = HandoverProbe(n, cycles)
+    rollout(ctl, [probe], max_steps=cycles * round(CYCLE_SECONDS / params.env.control_dt))
+    got, count = probe.got, probe.count
     if count.sum() < 10:
         raise JumpError(f"the chain hands over 3 -> 1 in only {count.sum()} of {n * cycles} cycles")
     return np.concatenate(got)

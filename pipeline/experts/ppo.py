@@ -1,8 +1,12 @@
 """SB3 PPO as the experts and the corrector use it: the torch settings, the thread switch
-between collection and update, and the PPO factory for a params block."""
+between collection and update, the per-update curve logger with its checkpoints, and the PPO
+factory for a params block."""
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import torch
@@ -10,6 +14,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
 from pipeline.config import PPOConfig
+from pipeline.io.artifacts import atomic_dir_write
 
 
 def configure_torch() -> None:
@@ -40,6 +45,89 @@ class UpdateThreads(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+
+class UpdateLogger(BaseCallback):
+    """Per PPO update, for the experts and the corrector alike: the env's running stats
+    (``training_env.unwrapped.stats``: ``summary()``, ``clear()``) become one curve row
+    (:meth:`make_row`), ``reward_norm`` = reward_mean / max so far (the paper's Fig. 6) is refreshed on
+    every row, ``progress(timesteps, row)`` is told, and every ``checkpoint_every`` updates
+    ``write(folder, model, meta, rows, wall_s)`` fills ``out_dir/checkpoint`` atomically.
+
+    Args:
+        out_dir: the run's folder (the checkpoint goes to ``out_dir/checkpoint``).
+        rows: the curve so far (resumed runs pass theirs); appended in place.
+        wall_offset: seconds already spent before this process (resume, fine-tune).
+        checkpoint_every: updates between checkpoints.
+        meta: the run's meta; ``timesteps`` is added at each checkpoint.
+        write: fills a folder with the run's files (model, meta, curve, timing).
+        progress: optional ``progress(timesteps, row)``.
+    """
+
+    def __init__(
+        self,
+        *,
+        out_dir: Path,
+        rows: list[dict[str, Any]],
+        wall_offset: float,
+        checkpoint_every: int,
+        meta: dict[str, Any],
+        write: Callable[[Path, Any, dict[str, Any], list[dict[str, Any]], float], None],
+        progress: Any = None,
+    ) -> None:
+        super().__init__()
+        self.out_dir = out_dir
+        self.rows = rows
+        self.wall_offset = wall_offset
+        self.checkpoint_every = checkpoint_every
+        self.meta = meta
+        self.write = write
+        self.progress = progress
+        self._t0 = time.perf_counter()
+        self._t_last = self._t0
+        self._steps_last = 0
+
+    def wall(self) -> float:
+        """Seconds of training so far, this process and before."""
+        return self.wall_offset + time.perf_counter() - self._t0
+
+    def _on_training_start(self) -> None:
+        self._steps_last = self.num_timesteps
+        self.training_env.unwrapped.stats.clear()
+
+    def _on_step(self) -> bool:
+        return True
+
+    def make_row(self, stats: dict[str, Any], sps: float) -> dict[str, Any]:
+        """The curve row of this update from the env's stats summary."""
+        return {"update": len(self.rows) + 1, "timesteps": self.num_timesteps, **stats}
+
+    def log_row(self, stats: dict[str, Any], sps: float) -> None:
+        """Hook: more logging of this update (SB3's logger, say)."""
+
+    def _on_rollout_end(self) -> None:
+        env = self.training_env.unwrapped
+        s = env.stats.summary()
+        env.stats.clear()
+        now = time.perf_counter()
+        sps = (self.num_timesteps - self._steps_last) / max(now - self._t_last, 1e-9)
+        self._t_last, self._steps_last = now, self.num_timesteps
+        row = self.make_row(s, sps)
+        self.rows.append(row)
+        best = max(r["reward_mean"] for r in self.rows) or 1.0
+        for r in self.rows:
+            r["reward_norm"] = r["reward_mean"] / best
+        self.log_row(s, sps)
+        if self.progress is not None:
+            self.progress(self.num_timesteps, row)
+        if row["update"] % self.checkpoint_every == 0:
+            self.save_checkpoint()
+
+    def save_checkpoint(self) -> None:
+        meta = {**self.meta, "timesteps": self.num_timesteps}
+        atomic_dir_write(
+            self.out_dir / "checkpoint", lambda d: self.write(d, self.model, meta, self.rows, self.wall())
+        )
 
 
 def make_ppo(venv: Any, ppo: PPOConfig, seed: int) -> PPO:

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import time
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -34,9 +33,8 @@ from pipeline.envs.phase_env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts.banks import make_bank, make_chain_bank
 from pipeline.experts.policy import Expert
-from pipeline.experts.ppo import UpdateThreads, configure_torch, make_ppo
+from pipeline.experts.ppo import UpdateLogger, UpdateThreads, configure_torch, make_ppo
 from pipeline.io.artifacts import (
-    atomic_dir_write,
     finish_run,
     read_curve,
     read_wall_s,
@@ -175,62 +173,25 @@ class BestOnValidation(BaseCallback):
             self.updates, self.best, self.history = s["updates"], s["best"], s["history"]
 
 
-class CurveLogger(BaseCallback):
-    """Per PPO update: the rollout's mean step reward, each reward term, episode stats, SPS, to a CSV
-    (``reward_norm`` = reward_mean / max so far, as the paper's Fig. 6), plus SB3's own logger; and
-    a checkpoint every ``checkpoint_every`` updates."""
+class CurveLogger(UpdateLogger):
+    """The experts' per-update curve (:class:`pipeline.experts.ppo.UpdateLogger`): wall clock, SPS,
+    the mean step reward, each reward term and the episode stats, plus SB3's own logger.
+    ``extra(dir)`` writes more state into each checkpoint folder (the selection's scores)."""
 
-    def __init__(
-        self,
-        *,
-        out_dir: Path,
-        rows: list[dict[str, Any]],
-        wall_offset: float,
-        checkpoint_every: int,
-        meta: dict[str, Any],
-        progress: Any = None,
-        extra: Any = None,
-    ) -> None:
-        super().__init__()
-        self.extra = extra  # writes more state into each checkpoint folder (``extra(dir)``)
-        self.out_dir = out_dir
-        self.rows = rows
-        self.wall_offset = wall_offset
-        self.checkpoint_every = checkpoint_every
-        self.meta = meta
-        self.progress = progress
-        self._t0 = time.perf_counter()
-        self._t_last = self._t0
-        self._steps_last = 0
+    def __init__(self, *, extra: Any = None, **kw: Any) -> None:
+        super().__init__(write=self._write_checkpoint, **kw)
+        self.extra = extra
 
-    def _on_training_start(self) -> None:
-        self._steps_last = self.num_timesteps
-        self.training_env.unwrapped.stats.clear()
-
-    def _on_step(self) -> bool:
-        return True
-
-    def wall(self) -> float:
-        return self.wall_offset + time.perf_counter() - self._t0
-
-    def _on_rollout_end(self) -> None:
-        base: BatchedJumpEnv = self.training_env.unwrapped
-        s = base.stats.summary()
-        base.stats.clear()
-        now = time.perf_counter()
-        sps = (self.num_timesteps - self._steps_last) / max(now - self._t_last, 1e-9)
-        self._t_last, self._steps_last = now, self.num_timesteps
-        row = {
+    def make_row(self, stats: dict[str, Any], sps: float) -> dict[str, Any]:
+        return {
             "update": len(self.rows) + 1,
             "timesteps": self.num_timesteps,
             "wall_s": round(self.wall(), 2),
             "sps": round(sps, 1),
-            **{k: s[k] for k in curve_fields() if k in s},
+            **{k: stats[k] for k in curve_fields() if k in stats},
         }
-        self.rows.append(row)
-        best = max(r["reward_mean"] for r in self.rows) or 1.0
-        for r in self.rows:
-            r["reward_norm"] = r["reward_mean"] / best
+
+    def log_row(self, stats: dict[str, Any], sps: float) -> None:
         for k in (
             "reward_mean",
             "success_rate",
@@ -238,22 +199,13 @@ class CurveLogger(BaseCallback):
             "fall_rate",
             *(f"reward/{t}" for t in term_names()),
         ):
-            self.logger.record(f"jump/{k}", s[k])
+            self.logger.record(f"jump/{k}", stats[k])
         self.logger.record("jump/sps", sps)
-        if self.progress is not None:
-            self.progress(self.num_timesteps, row)
-        if row["update"] % self.checkpoint_every == 0:
-            self.save_checkpoint()
 
-    def save_checkpoint(self) -> None:
-        meta = {**self.meta, "timesteps": self.num_timesteps}
-        atomic_dir_write(
-            self.out_dir / "checkpoint",
-            lambda d: self._write_checkpoint(d, meta),
-        )
-
-    def _write_checkpoint(self, d: Path, meta: dict[str, Any]) -> None:
-        save_expert_files(d, self.model, meta, self.rows, self.wall())
+    def _write_checkpoint(
+        self, d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall_s: float
+    ) -> None:
+        save_expert_files(d, model, meta, rows, wall_s)
         if self.extra is not None:
             self.extra(d)
 
