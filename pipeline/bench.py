@@ -333,11 +333,12 @@ def corrector_throughput(
     from pipeline.corrector.net import make_corrector_ppo
     from pipeline.experts.policy import load_experts
     from pipeline.experts.ppo import configure_torch
+    from pipeline.task.disturbance import Disturbance
 
     configure_torch()
     rl = params.corrector.rl
     env = CorrectorEnv(load_experts(controller), params, num_envs=rl.num_envs, seed=seed,
-                       disturb="table2", disturb_scale=tuple(rl.disturb_scale))  # fmt: skip
+                       disturbance=Disturbance.table2(tuple(rl.disturb_scale)))  # fmt: skip
     venv = VecMonitor(env)
     if rl.ppo.norm_reward:
         venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=rl.ppo.gamma)

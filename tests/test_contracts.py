@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from pipeline.errors import JumpError
+from pipeline.task.disturbance import NOMINAL, Disturbance
 from tests.conftest import RELEASE
 
 pytestmark = pytest.mark.integration
@@ -49,7 +50,7 @@ def test_matrix_cells_are_means_over_the_seed_sets(params):
     cell = m["hard"]["disturbed"]
     per_seed = [
         evaluate(
-            RELEASE, p, variant="hard", disturb="table2", disturb_scale=1.0, episodes=3, seed=s, max_time=1.6
+            RELEASE, p, variant="hard", disturbance=Disturbance.table2(1.0), episodes=3, seed=s, max_time=1.6
         )
         for s in (1, 2)
     ]
@@ -112,7 +113,7 @@ def _rewards(params, steps, actions=0.0):
     from pipeline.corrector.env import CorrectorEnv
     from pipeline.experts.policy import load_experts
 
-    env = CorrectorEnv(load_experts(RELEASE), params, num_envs=4, seed=3, disturb="none")
+    env = CorrectorEnv(load_experts(RELEASE), params, num_envs=4, seed=3, disturbance=NOMINAL)
     env.reset()
     out = []
     for _ in range(steps):

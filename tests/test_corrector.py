@@ -14,6 +14,7 @@ import yaml
 from pipeline.control.composed import ComposedController
 from pipeline.corrector.obs import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
 from pipeline.experts.policy import load_experts
+from pipeline.task.disturbance import Disturbance
 from tests.conftest import RELEASE, ROOT, kill_after_checkpoint
 
 pytestmark = pytest.mark.integration
@@ -101,8 +102,8 @@ def test_teacher_with_no_ramp_and_no_search_candidates_is_hard_switching(params)
             search=dataclasses.replace(c.search, grid=(0.0,)),
         ),
     )
-    a = evaluate(RELEASE, zero, variant="hard", disturb="table2", episodes=8, seed=5)
-    b = evaluate(RELEASE, zero, variant="teacher", disturb="table2", episodes=8, seed=5)
+    a = evaluate(RELEASE, zero, variant="hard", disturbance=Disturbance.table2(), episodes=8, seed=5)
+    b = evaluate(RELEASE, zero, variant="teacher", disturbance=Disturbance.table2(), episodes=8, seed=5)
     for k in ("success_rate", "apex_m_mean", "landing_x_m_mean"):
         assert a[k] == b[k] or (np.isnan(a[k]) and np.isnan(b[k]))
     assert all(v == 0 for t in b["correction_abs_mean_per_joint"].values() for v in t)
@@ -211,7 +212,9 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     ep = np.array(table.column("episode_index").to_pylist()).ravel()
     first = labels[np.r_[0, np.flatnonzero(np.diff(ep)) + 1]]  # (20, 6) one label per start
     args = dict(
-        seed=params.corrector.search.seed, num_envs=20, scale=tuple(params.corrector.rl.disturb_scale)
+        seed=params.corrector.search.seed,
+        num_envs=20,
+        disturbance=Disturbance.table2(tuple(params.corrector.rl.disturb_scale)),
     )
     with_label = touchdown_offset(load_experts(RELEASE), params, offsets=first, **args)
     without = touchdown_offset(load_experts(RELEASE), params, offsets=np.zeros((20, 6)), **args)

@@ -1,6 +1,7 @@
 """`jump evaluate` and the composed controller on the released experts."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -9,8 +10,9 @@ import numpy as np
 import pytest
 
 from pipeline.control.composed import ComposedController
+from pipeline.errors import JumpError
 from pipeline.experts.policy import load_experts
-from pipeline.task.disturbance import sample_disturbance
+from pipeline.task.disturbance import NOMINAL, Disturbance, sample_disturbance
 from tests.conftest import RELEASE, ROOT
 
 pytestmark = pytest.mark.integration
@@ -64,7 +66,7 @@ def test_same_seed_same_starts_for_every_variant(params):
         experts, params, num_envs=6, seed=4, corrector=lambda inp: np.zeros((len(inp.state), 6))
     )
     np.testing.assert_array_equal(a.state, b.state)
-    d = ComposedController(experts, params, num_envs=6, seed=4, disturb="table2")
+    d = ComposedController(experts, params, num_envs=6, seed=4, disturbance=Disturbance.table2())
     assert not np.array_equal(a.state, d.state)
 
 
@@ -96,3 +98,31 @@ def test_bad_arguments(args, msg):
     base = ["evaluate", "--controller", str(RELEASE), "--episodes", "2"]
     r = jump(*base, *args, check=False)
     assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize(
+    ("kind", "scale", "error"),
+    [
+        ("wind", 1.0, "unknown disturbance 'wind'"),
+        ("table2", -0.5, "must be finite and >= 0"),
+        ("table2", float("nan"), "must be finite and >= 0"),
+        ("table2", (1.0, 0.5), "must be (low, high)"),
+        ("table2", (0.0, 1.0, 2.0), "must be (low, high)"),
+    ],
+)
+def test_a_bad_disturbance_is_one_clear_error(kind, scale, error):
+    with pytest.raises(JumpError, match=re.escape(error)):
+        Disturbance(kind, scale)
+
+
+def test_the_nominal_disturbance_draws_nothing(params):
+    """``none`` leaves the starts and the generators untouched; table2 moves them, a range per start."""
+    q, v = np.zeros((3, 13)), np.zeros((3, 12))
+    q[:, 3] = 1.0
+    rngs = [np.random.default_rng(i) for i in range(3)]
+    q2, v2 = NOMINAL.apply(rngs, q, v, params)
+    assert q2 is q and v2 is v
+    assert [r.random() for r in rngs] == [np.random.default_rng(i).random() for i in range(3)]
+    q3, v3 = Disturbance.table2([0.5, 1.5]).apply([np.random.default_rng(i) for i in range(3)], q, v, params)
+    assert Disturbance.table2([0.5, 1.5]).scale == (0.5, 1.5)
+    assert not np.array_equal(q3, q) and not np.array_equal(v3, v)

@@ -29,11 +29,14 @@ def rollout_cmd(
     from pipeline.control.composed import ComposedController
     from pipeline.control.rollout import SwitchLog, Trajectory, record_fields, rollout
     from pipeline.experts.policy import load_experts
+    from pipeline.task.disturbance import Disturbance
 
     p = load_params(params)
     if envs <= 0 or seconds <= 0:
         raise JumpError("--envs and --seconds must be > 0")
-    ctl = ComposedController(load_experts(controller), p, num_envs=envs, seed=seed, disturb=disturb)
+    ctl = ComposedController(
+        load_experts(controller), p, num_envs=envs, seed=seed, disturbance=Disturbance(disturb)
+    )
     traj = Trajectory(
         record_fields(
             "state", "phase", "a_select", "a_final", "a_trans", "active", "win_open", "top", "foot", "fall"
@@ -75,20 +78,21 @@ def evaluate_cmd(
     """Run the composed controller through K jump cycles 1 -> 2 -> 3 -> 1 and report."""
     from pipeline.config import load_params
     from pipeline.evaluation.matrix import evaluate
+    from pipeline.task.disturbance import Disturbance
 
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     if scale < 0:
         raise JumpError(f"--scale must be >= 0, got {scale}")
+    disturbance = Disturbance(disturb, scale)
     res = evaluate(
         controller,
         load_params(params),
         variant=variant,
-        disturb=disturb,
+        disturbance=disturbance,
         episodes=episodes,
         seed=seed,
         corrector_dir=corrector,
-        disturb_scale=scale,
         cycles=cycles,
     )
     console.print_json(json.dumps(res))

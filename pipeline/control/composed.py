@@ -30,7 +30,7 @@ from pipeline.config import TRANSITION_PHASES, TRANSITIONS, Params
 from pipeline.errors import JumpError
 from pipeline.robot import state as S
 from pipeline.sim.batch import RobotBatch
-from pipeline.task.disturbance import check_disturbance, disturb_starts
+from pipeline.task.disturbance import NOMINAL, Disturbance
 from pipeline.task.phases import PhaseTask
 from pipeline.task.transitions import next_phase, transition_id
 
@@ -118,9 +118,8 @@ class ComposedController:
         num_envs: N.
         corrector: optional callable, active only inside transition windows (the active one).
         seed: seed of the start states (env i's k-th start: default_rng([seed, i, k])).
-        disturb: ``"none"`` or ``"table2"``.
-        disturb_scale: Table 2 times this; a (low, high) pair draws the factor per start,
-            uniformly, from the start's own generator.
+        disturbance: the start states' disturbance (:class:`pipeline.task.disturbance.Disturbance`;
+            a scale range draws the factor per start from the start's own generator).
     """
 
     def __init__(
@@ -131,11 +130,9 @@ class ComposedController:
         num_envs: int,
         corrector: Corrector | None = None,
         seed: int = 0,
-        disturb: str = "none",
-        disturb_scale: float | tuple[float, float] = 1.0,
+        disturbance: Disturbance = NOMINAL,
     ) -> None:
-        check_disturbance(disturb)
-        self.disturb_scale = disturb_scale
+        self.disturbance = disturbance
         ramp = params.corrector.teacher.ramp_steps
         self.ramp_steps = np.array([int(ramp[t]) for t in TRANSITIONS])
         self.experts = experts
@@ -155,19 +152,17 @@ class ComposedController:
             n: PhaseTask(name, params) for n, name in ((1, "pushoff"), (2, "flight"), (3, "landing"))
         }
         self.seed = seed
-        self.disturb = disturb
         self.reset()
 
     def start_states(self, ids: np.ndarray, episode: np.ndarray) -> tuple[np.ndarray, ...]:
         """Push-off start states of envs ``ids`` for their ``episode``-th start, from
         default_rng([seed, i, episode]) alone (so every variant gets the same starts for the same
-        seed), with the Table 2 disturbance when ``disturb == 'table2'``.
+        seed), with the controller's disturbance.
         Returns qpos (n, 13), qvel (n, 12), foot clearance (n,)."""
         rngs = [np.random.default_rng([self.seed, int(i), int(k)]) for i, k in zip(ids, episode, strict=True)]
         u = np.stack([r.random(PhaseTask.draws()) for r in rngs])
         qpos, qvel, clearance = self.tasks[1].sample_initial(u)
-        if self.disturb == "table2":
-            qpos, qvel = disturb_starts(rngs, qpos, qvel, self.params, self.disturb_scale)
+        qpos, qvel = self.disturbance.apply(rngs, qpos, qvel, self.params)
         return qpos, qvel, clearance
 
     def _clear(self, ids: np.ndarray) -> None:

@@ -38,6 +38,7 @@ from pipeline.io.artifacts import (
     write_curve,
     write_into,
 )
+from pipeline.task.disturbance import NOMINAL
 
 BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRANSITIONS, "start")))
 
@@ -140,7 +141,7 @@ def train_bc(
     mean = xs.mean(axis=0)
     std = xs.std(axis=0)
     std = np.where(std < 1e-3, 1.0, std)  # constant inputs (flags) pass through centred
-    env = CorrectorEnv(experts, params, num_envs=2, seed=seed, disturb="none")
+    env = CorrectorEnv(experts, params, num_envs=2, seed=seed, disturbance=NOMINAL)
     model = make_corrector_ppo(env, params, seed)
     policy = model.policy
     policy.features_extractor.set_normalization(mean, std)

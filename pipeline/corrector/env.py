@@ -35,6 +35,7 @@ from pipeline.config import TRANSITIONS, Params
 from pipeline.control.composed import ComposedController, Observation
 from pipeline.corrector.obs import corrector_obs, obs_dim
 from pipeline.envs.phase_env import SingleObjectVecEnv
+from pipeline.task.disturbance import Disturbance
 
 ACT_SPACE = spaces.Box(-1.0, 1.0, shape=(6,), dtype=np.float32)
 
@@ -47,8 +48,7 @@ class CorrectorEnv(SingleObjectVecEnv):
         params: validated params (``corrector.net``, ``corrector.rl`` are read).
         num_envs: N.
         seed: seed of the start states.
-        disturb: ``"table2"`` (training) or ``"none"``.
-        disturb_scale: Table 2 factor, or a (low, high) range drawn per start.
+        disturbance: the starts' disturbance (training: Table 2 x a range drawn per start).
     """
 
     def __init__(
@@ -58,15 +58,12 @@ class CorrectorEnv(SingleObjectVecEnv):
         *,
         num_envs: int,
         seed: int,
-        disturb: str = "table2",
-        disturb_scale: float | tuple[float, float] = 1.0,
+        disturbance: Disturbance,
     ) -> None:
         self.params = params
         self.net = params.corrector.net
         self.rl = params.corrector.rl
-        self.ctl = ComposedController(
-            experts, params, num_envs=num_envs, seed=seed, disturb=disturb, disturb_scale=disturb_scale
-        )
+        self.ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed, disturbance=disturbance)
         d = obs_dim(self.net.extra_inputs)
         super().__init__(num_envs, spaces.Box(-np.inf, np.inf, shape=(d,), dtype=np.float32), ACT_SPACE)
         self._actions: np.ndarray | None = None

@@ -20,6 +20,7 @@ from pipeline.corrector.net import make_corrector_ppo
 from pipeline.errors import JumpError
 from pipeline.experts.ppo import UpdateLogger, UpdateThreads, configure_torch
 from pipeline.io.artifacts import finish_run, resume_run, save_run
+from pipeline.task.disturbance import Disturbance
 
 RL_FIELDS = (
     "update",
@@ -64,8 +65,7 @@ def train_rl(
         params,
         num_envs=rl.num_envs,
         seed=rl.seed,
-        disturb="table2",
-        disturb_scale=tuple(rl.disturb_scale),
+        disturbance=Disturbance.table2(tuple(rl.disturb_scale)),
     )
     venv: Any = VecMonitor(env)
     if rl.ppo.norm_reward:

@@ -28,6 +28,7 @@ from pipeline.config import Params
 from pipeline.control.composed import ComposedController, CorrectorInput, StepRecord
 from pipeline.control.rollout import rollout
 from pipeline.data import keys as K
+from pipeline.task.disturbance import Disturbance
 
 #: joints the candidates move (0-based): hip pitch j3, hip roll j4
 SEARCH_JOINTS = (2, 3)
@@ -62,8 +63,7 @@ def candidate_scores(
     *,
     seed: int,
     num_envs: int,
-    scale: float | tuple,
-    disturb: str = "table2",
+    disturbance: Disturbance,
 ) -> np.ndarray:
     """(K, n) touchdown CoM-foot offset of every candidate on copies of the starts (seed, env)."""
     rows = []
@@ -71,7 +71,7 @@ def candidate_scores(
         offsets = np.repeat(c[None], num_envs, 0)
         rows.append(
             touchdown_offset(
-                experts, params, seed=seed, num_envs=num_envs, offsets=offsets, scale=scale, disturb=disturb
+                experts, params, seed=seed, num_envs=num_envs, offsets=offsets, disturbance=disturbance
             )
         )
     return np.stack(rows)
@@ -83,21 +83,20 @@ def oracle_offsets(
     *,
     seed: int,
     num_envs: int,
-    scale: float | tuple,
-    disturb: str = "table2",
+    disturbance: Disturbance,
 ) -> np.ndarray:
     """(n, 6) the best candidate of each start (seed, env), found on copies of the same starts
     (the first minimum: the zero correction on ties)."""
-    scores = candidate_scores(experts, params, seed=seed, num_envs=num_envs, scale=scale, disturb=disturb)
+    scores = candidate_scores(experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance)
     return candidates(params)[np.argmin(scores, axis=0)]
 
 
 def teacher_corrector(
-    experts: dict[int, Any], params: Params, *, seed: int, num_envs: int, scale: float, disturb: str
+    experts: dict[int, Any], params: Params, *, seed: int, num_envs: int, disturbance: Disturbance
 ) -> Callable[[CorrectorInput], np.ndarray]:
     """The whole teacher as a corrector (``jump evaluate --variant teacher``): the search label in the
     start's window (searched on copies of these very starts), the ramp label after real switches."""
-    offsets = oracle_offsets(experts, params, seed=seed, num_envs=num_envs, scale=scale, disturb=disturb)
+    offsets = oracle_offsets(experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance)
     start = _start_only(offsets)
     return lambda inp: inp.teacher + start(inp)
 
@@ -109,13 +108,13 @@ def touchdown_offset(
     seed: int,
     num_envs: int,
     offsets: np.ndarray,
-    scale: float | tuple,
-    disturb: str = "table2",
+    disturbance: Disturbance,
 ) -> np.ndarray:
     """(n,) horizontal CoM-foot distance at each env's first touchdown with ``offsets`` (n, 6) in its
     start window; inf where it fell (or never touched down) first."""
-    ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed, disturb=disturb,
-                             disturb_scale=scale, corrector=_start_only(offsets))  # fmt: skip
+    ctl = ComposedController(
+        experts, params, num_envs=num_envs, seed=seed, disturbance=disturbance, corrector=_start_only(offsets)
+    )
     probe = TouchdownProbe(num_envs, params.env.foot_contact_eps)
     rollout(ctl, [probe], max_steps=200)
     return probe.offset
@@ -151,18 +150,19 @@ def search_labels(
     and return its start-window frames as episodes (feature key -> (T, ...) array) with the best
     candidate as ``teacher.correction``, plus a report (mean offset with and without the label)."""
     cand = candidates(params)
-    scale = tuple(params.corrector.rl.disturb_scale)
+    disturbance = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
     episodes: list[dict[str, np.ndarray]] = []
     zero_off, best_off, chosen = [], [], []
     batches = -(-starts // num_envs)
     for b in range(batches):
         s = seed + b
-        scores = candidate_scores(experts, params, seed=s, num_envs=num_envs, scale=scale)  # (K, n)
+        # (K, n)
+        scores = candidate_scores(experts, params, seed=s, num_envs=num_envs, disturbance=disturbance)
         best = np.argmin(scores, axis=0)  # first minimum: the zero candidate on ties
         zero_off.append(scores[0])
         best_off.append(scores[best, np.arange(num_envs)])
         chosen.append(best)
-        episodes += _frames(experts, params, s, num_envs, cand[best], scale)
+        episodes += _frames(experts, params, s, num_envs, cand[best], disturbance)
         if progress is not None:
             progress(b + 1, batches)
     episodes = episodes[:starts]
@@ -182,11 +182,12 @@ def search_labels(
 
 
 def _frames(
-    experts: dict[int, Any], params: Params, seed: int, n: int, offsets: np.ndarray, scale: tuple
+    experts: dict[int, Any], params: Params, seed: int, n: int, offsets: np.ndarray, disturbance: Disturbance
 ) -> list[dict[str, np.ndarray]]:
     """Run the labelled starts once and keep the frames while each start's window is active."""
-    ctl = ComposedController(experts, params, num_envs=n, seed=seed, disturb="table2", disturb_scale=scale,
-                             corrector=_start_only(offsets))  # fmt: skip
+    ctl = ComposedController(
+        experts, params, num_envs=n, seed=seed, disturbance=disturbance, corrector=_start_only(offsets)
+    )
     probe = StartWindowProbe(n, offsets, params.env.control_dt)
     rollout(ctl, [probe], max_steps=int(ctl.window_steps[0]) + 1)  # the window closes by then
     eps = []

@@ -43,7 +43,7 @@ from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
 from pipeline.experts.policy import load_experts
 from pipeline.robot import state as S
-from pipeline.task.disturbance import check_disturbance
+from pipeline.task.disturbance import NOMINAL, Disturbance
 
 VARIANTS = ("hard", "teacher", "bc", "rl")
 
@@ -68,13 +68,12 @@ def evaluate(
     params: Params,
     *,
     variant: str = "hard",
-    disturb: str = "none",
+    disturbance: Disturbance = NOMINAL,
     episodes: int = 100,
     seed: int = 0,
     max_time: float = CYCLE_SECONDS,
     record: bool = False,
     corrector_dir: Path | None = None,
-    disturb_scale: float = 1.0,
     cycles: int = 1,
 ) -> dict[str, Any]:
     """One cell: ``episodes`` envs seeded ``seed`` run ``cycles`` jump cycles (``max_time`` s each at
@@ -85,7 +84,6 @@ def evaluate(
     ``points``: the foot's ``start_xy``, ``takeoff_xy`` and first ``land_xy`` (N, 2; NaN if none)."""
     if variant not in VARIANTS:
         raise JumpError(f"unknown variant {variant!r}; expected one of {', '.join(VARIANTS)}")
-    check_disturbance(disturb)
     if episodes <= 0:
         raise JumpError(f"--episodes must be > 0, got {episodes}")
     if cycles < 1:
@@ -94,9 +92,7 @@ def evaluate(
     if variant == "teacher":
         from pipeline.corrector.search import teacher_corrector
 
-        corrector = teacher_corrector(
-            experts, params, seed=seed, num_envs=episodes, scale=disturb_scale, disturb=disturb
-        )
+        corrector = teacher_corrector(experts, params, seed=seed, num_envs=episodes, disturbance=disturbance)
     else:
         corrector = make_corrector(variant, Path(controller_dir), corrector_dir)
     ctl = ComposedController(
@@ -104,8 +100,7 @@ def evaluate(
         params,
         num_envs=episodes,
         seed=seed,
-        disturb=disturb,
-        disturb_scale=disturb_scale,
+        disturbance=disturbance,
         corrector=corrector,
     )
     probe = CycleProbe(ctl, params, cycles=cycles)
@@ -132,7 +127,7 @@ def evaluate(
     a_mean, a_std = _stat(apex[:, 0])
     out: dict[str, Any] = {
         "variant": variant,
-        "disturb": disturb,
+        "disturb": disturbance.kind,
         "episodes": n,
         "seed": seed,
         "cycles": cycles,
@@ -158,7 +153,7 @@ def evaluate(
             for i, t in enumerate(TRANSITIONS)
             for j in range(6)
         },
-        "disturb_scale": disturb_scale,
+        "disturb_scale": disturbance.scale,
         "switch_action_jump_mean": {
             t: float(jump_max[:, i][jump_max[:, i] > 0].mean()) if (jump_max[:, i] > 0).any() else 0.0
             for i, t in enumerate(TRANSITIONS)
@@ -250,12 +245,12 @@ def _xy_stats(name: str, dxy: np.ndarray) -> dict[str, float]:
     }
 
 
-#: the matrix's conditions: (disturbance, Table 2 factor, jump cycles)
-CONDITIONS: dict[str, tuple[str, float, int]] = {
-    "nominal": ("none", 1.0, 1),
-    "disturbed": ("table2", 1.0, 1),
-    "disturbed_2x": ("table2", 2.0, 1),
-    "nominal_5_cycles": ("none", 1.0, 5),
+#: the matrix's conditions: (start disturbance, jump cycles)
+CONDITIONS: dict[str, tuple[Disturbance, int]] = {
+    "nominal": (NOMINAL, 1),
+    "disturbed": (Disturbance.table2(1.0), 1),
+    "disturbed_2x": (Disturbance.table2(2.0), 1),
+    "nominal_5_cycles": (NOMINAL, 5),
 }
 
 
@@ -293,14 +288,13 @@ def evaluate_matrix(
     out: dict[str, dict[str, dict[str, Any]]] = {}
     for v in variants:
         out[v] = {}
-        for cond, (disturb, scale, cycles) in CONDITIONS.items():
+        for cond, (disturbance, cycles) in CONDITIONS.items():
             cells = [
                 evaluate(
                     controller_dir,
                     params,
                     variant=v,
-                    disturb=disturb,
-                    disturb_scale=scale,
+                    disturbance=disturbance,
                     episodes=ev.episodes,
                     seed=s,
                     max_time=ev.max_time,
@@ -360,8 +354,7 @@ def evaluate_sweep(
                     controller_dir,
                     params,
                     variant=v,
-                    disturb="table2",
-                    disturb_scale=float(k),
+                    disturbance=Disturbance.table2(float(k)),
                     episodes=sw.episodes,
                     seed=s,
                     max_time=params.evaluate.max_time,

@@ -28,6 +28,7 @@ from matplotlib.figure import Figure
 from pipeline.config import TRANSITIONS, Params
 from pipeline.errors import JumpError, read_json
 from pipeline.evaluation.matrix import VARIANTS, evaluate, matrix_table
+from pipeline.task.disturbance import NOMINAL, Disturbance
 
 #: what the paper reports (Sec. 3.2-3.4; Table 2 results are qualitative there: Figs. 8-9)
 PAPER = {
@@ -39,7 +40,7 @@ PAPER = {
     "fig10_joint": {"t31": "j3", "t12": "upper body, propulsion", "t23": "j5 (knee)"},
 }
 #: the report's trajectory conditions: name -> (disturbance, Table 2 factor)
-TRAJ_CONDITIONS = {"nominal": ("none", 1.0), "disturbed": ("table2", 1.0)}
+TRAJ_CONDITIONS = {"nominal": NOMINAL, "disturbed": Disturbance.table2(1.0)}
 COLORS = {"hard": "tab:red", "teacher": "tab:gray", "bc": "tab:orange", "rl": "tab:blue"}
 README_BEGIN = "<!-- results:begin (written by jump report; edit pipeline/reporting/report.py, not here) -->"
 README_END = "<!-- results:end -->"
@@ -401,13 +402,12 @@ def run_trajectories(
     rp = params.report
     out = {}
     for v in variants:
-        for c, (disturb, scale) in TRAJ_CONDITIONS.items():
+        for c, disturbance in TRAJ_CONDITIONS.items():
             out[(v, c)] = evaluate(
                 controller,
                 params,
                 variant=v,
-                disturb=disturb,
-                disturb_scale=scale,
+                disturbance=disturbance,
                 episodes=rp.envs,
                 seed=rp.seed,
                 max_time=rp.seconds,

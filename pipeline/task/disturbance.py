@@ -1,8 +1,11 @@
 """The paper's Table 2 initial-state disturbance, defined once: what the evaluation applies to a
-jump cycle's first push-off start (``disturb="table2"``), what the corrector's RL trains under, and,
-with ``robust.scale_max`` > 0, what the push-off expert trains from (its crouches)."""
+jump cycle's first push-off start (``Disturbance("table2", scale)``), what the corrector's RL trains
+under, and, with ``robust.scale_max`` > 0, what the push-off expert trains from (its crouches)."""
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,6 +22,47 @@ def check_disturbance(name: str) -> str:
     if name not in DISTURBANCES:
         raise JumpError(f"unknown disturbance {name!r}; expected one of {', '.join(DISTURBANCES)}")
     return name
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """A jump cycle's start disturbance: ``kind`` one of :data:`DISTURBANCES`, its errors times
+    ``scale``, a factor or a (low, high) range drawn uniformly per start. Checked when made."""
+
+    kind: str = "none"
+    scale: float | tuple[float, float] = 1.0
+
+    def __post_init__(self) -> None:
+        check_disturbance(self.kind)
+        if isinstance(self.scale, list | tuple):
+            object.__setattr__(self, "scale", tuple(float(x) for x in self.scale))
+            if len(self.scale) != 2 or self.scale[0] > self.scale[1]:
+                raise JumpError(f"a disturbance scale range must be (low, high), got {self.scale}")
+        bounds = self.scale if isinstance(self.scale, tuple) else (self.scale,)
+        if not all(math.isfinite(k) and k >= 0 for k in bounds):
+            raise JumpError(f"a disturbance scale must be finite and >= 0, got {self.scale}")
+
+    @classmethod
+    def table2(cls, scale: float | tuple[float, float] = 1.0) -> Disturbance:
+        """The paper's Table 2 errors times ``scale``."""
+        return cls("table2", scale)
+
+    @property
+    def active(self) -> bool:
+        return self.kind != "none"
+
+    def apply(
+        self, rngs: list[np.random.Generator], qpos: np.ndarray, qvel: np.ndarray, params: Params
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Start states (qpos (n, 13), qvel (n, 12)) with this disturbance, env i's drawn from
+        ``rngs[i]``; unchanged (and no draw) when it is ``none``."""
+        if not self.active:
+            return qpos, qvel
+        return disturb_starts(rngs, qpos, qvel, params, self.scale)
+
+
+#: no disturbance: the nominal starts
+NOMINAL = Disturbance()
 
 
 def disturb_starts(
