@@ -3,9 +3,9 @@ video, opened offline (no scripts, no CDN).
 
 Inputs: the evaluation matrix (``reports/metrics.json``, :func:`pipeline.evaluation.matrix.evaluate_matrix`),
 the disturbance sweep (``reports/sweep.json``, optional), the models' training curves (``curve.csv``
-in each model folder) and the models themselves, which it runs once more on ``report.envs`` envs of
-seed ``report.seed`` (a seed no training and no matrix cell uses) for the trajectory plots and the
-rendering. Outputs, under ``out``:
+in each model folder) and the trajectories the evaluation recorded (``reports/trajectories.npz``:
+the first ``evaluate.record_envs`` envs of the matrix's first seed, nominal and Table 2) for the
+trajectory plots and the rendering. The report simulates nothing. Outputs, under ``out``:
 
 - ``report.md``: the figures beside the paper's, the matrix, posture discontinuity, landing points,
   repeated jumps, the sweep, the plots and the video;
@@ -27,8 +27,7 @@ from matplotlib.figure import Figure
 
 from pipeline.config import TRANSITIONS, Params
 from pipeline.errors import JumpError, read_json
-from pipeline.evaluation.matrix import VARIANTS, evaluate, matrix_table
-from pipeline.task.disturbance import NOMINAL, Disturbance
+from pipeline.evaluation.matrix import RECORDED, VARIANTS, load_trajectories, matrix_table
 
 #: what the paper reports (Sec. 3.2-3.4; Table 2 results are qualitative there: Figs. 8-9)
 PAPER = {
@@ -39,8 +38,8 @@ PAPER = {
     "table2_corrector": "stable (Fig. 9)",
     "fig10_joint": {"t31": "j3", "t12": "upper body, propulsion", "t23": "j5 (knee)"},
 }
-#: the report's trajectory conditions: name -> (disturbance, Table 2 factor)
-TRAJ_CONDITIONS = {"nominal": NOMINAL, "disturbed": Disturbance.table2(1.0)}
+#: the report's trajectory conditions (the ones the evaluation records)
+TRAJ_CONDITIONS = RECORDED
 COLORS = {"hard": "tab:red", "teacher": "tab:gray", "bc": "tab:orange", "rl": "tab:blue"}
 README_BEGIN = "<!-- results:begin (written by jump report; edit pipeline/reporting/report.py, not here) -->"
 README_END = "<!-- results:end -->"
@@ -391,33 +390,6 @@ def sweep_table(sweep: dict[str, dict[str, dict[str, Any]]]) -> str:
 
 
 # ----------------------------------------------------------------------------------------- report
-def run_trajectories(
-    controller: Path,
-    correctors: dict[str, Path],
-    params: Params,
-    variants: list[str],
-    progress: Callable[[str], None] = lambda s: None,
-) -> dict[tuple[str, str], dict[str, Any]]:
-    """Each variant x :data:`TRAJ_CONDITIONS` recorded on ``report.envs`` envs of ``report.seed``."""
-    rp = params.report
-    out = {}
-    for v in variants:
-        for c, disturbance in TRAJ_CONDITIONS.items():
-            out[(v, c)] = evaluate(
-                controller,
-                params,
-                variant=v,
-                disturbance=disturbance,
-                episodes=rp.envs,
-                seed=rp.seed,
-                max_time=rp.seconds,
-                record=True,
-                corrector_dir=correctors.get(v),
-            )
-            progress(f"trajectories {v}/{c}: {out[(v, c)]['success_rate']:.2f} complete")
-    return out
-
-
 def pick_env(trajs: dict[tuple[str, str], dict[str, Any]], corrected: str) -> tuple[int, str]:
     """The env rendered: the first where hard switching falls under Table 2 and ``corrected`` does
     not (else env 0), with the reason in words."""
@@ -462,6 +434,7 @@ def build_report(
     correctors: dict[str, Path],
     metrics_path: Path,
     sweep_path: Path | None,
+    trajectories_path: Path,
     out: Path,
     params: Params,
     experts_path: Path | None = None,
@@ -469,13 +442,15 @@ def build_report(
     progress: Callable[[str], None] = lambda s: None,
 ) -> Path:
     """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path.
-    ``experts_path``: the experts' figures on their seed sets (``reports/experts.json``), if any."""
+    ``trajectories_path``: the evaluation's records (:func:`pipeline.evaluation.matrix.save_trajectories`)
+    the plots and the video show. ``experts_path``: the experts' figures on their seed sets
+    (``reports/experts.json``), if any."""
     metrics = _null_to_nan(read_json(metrics_path, "evaluation matrix"))
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
         raise JumpError(f"{metrics_path}: not an evaluation matrix (expected hard, ... x nominal, disturbed)")
     sweep = read_json(sweep_path, "sweep") if sweep_path is not None and sweep_path.exists() else None
-    sweep = _null_to_nan(sweep)
+    sweep = _null_to_nan(sweep) if sweep is not None else None  # (None itself would read as NaN)
     has_experts = experts_path is not None and experts_path.exists()
     experts = _null_to_nan(read_json(experts_path, "expert evaluation")) if has_experts else None
     fig_dir = out / FIGURES
@@ -494,7 +469,12 @@ def build_report(
 
     trained = {v for v, d in correctors.items() if (d / "model.zip").exists()}
     variants = [v for v in VARIANTS if v in metrics and (v in ("hard", "teacher") or v in trained)]
-    trajs = run_trajectories(controller, correctors, params, variants, progress)
+    trajs = {k: r for k, r in load_trajectories(trajectories_path).items() if k[0] in variants}
+    if ("hard", "disturbed") not in trajs:
+        raise JumpError(f"{trajectories_path}: no recorded hard-switching trajectories under Table 2")
+    variants = [v for v in variants if (v, "disturbed") in trajs]  # the ones the evaluation recorded
+    traj_seed = trajs[("hard", "disturbed")]["seed"]
+    traj_envs = len(trajs[("hard", "disturbed")]["success"])
     plot_height(trajs, dt, fig_dir / "height.png")
     plot_trajectories_3d(trajs, fig_dir / "trajectories_3d.png")
     plot_corrections(metrics, "disturbed", fig_dir / "corrections.png")
@@ -512,7 +492,7 @@ def build_report(
         times = ", ".join(f"{t:g}" for t in params.report.render.filmstrip_times)
         render_media(trajs, corrected, env, params, fig_dir)
         media = (
-            f"Env {env} of seed {params.report.seed} under Table 2 ({why}), hard switching (top) and "
+            f"Env {env} of evaluation seed {traj_seed} under Table 2 ({why}), hard switching (top) and "
             f"{corrected} (bottom), at t = {times} s:\n\n"
             f"![filmstrip]({FIGURES}/filmstrip.png)\n\nThe same two jumps side by side, followed by the "
             f"camera: [{FIGURES}/jump.mp4]({FIGURES}/jump.mp4).\n"
@@ -598,7 +578,7 @@ def build_report(
         "",
         f"Training curves (paper Fig. 6): ![training curves]({FIGURES}/training_curves.png)",
         "",
-        f"Top height over time, {params.report.envs} envs of seed {params.report.seed} (Figs. 8-9): "
+        f"Top height over time, the first {traj_envs} envs of evaluation seed {traj_seed} (Figs. 8-9): "
         f"![height]({FIGURES}/height.png)",
         "",
         f"3-D paths of the top, landing and start points (Fig. 7): ![3-D]({FIGURES}/trajectories_3d.png)",
