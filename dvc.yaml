@@ -5,7 +5,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
       - pipeline/bench.py
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -30,7 +30,7 @@ stages:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
       - pipeline/bench.py
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -58,7 +58,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/envs
       - pipeline/errors.py
@@ -92,7 +92,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/envs
       - pipeline/errors.py
@@ -128,7 +128,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/envs
       - pipeline/errors.py
@@ -162,7 +162,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/envs
       - pipeline/errors.py
@@ -200,7 +200,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/envs
       - pipeline/errors.py
       - pipeline/experts
@@ -230,7 +230,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/data
       - pipeline/errors.py
@@ -258,7 +258,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -288,7 +288,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -327,7 +327,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -363,7 +363,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -400,7 +400,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data
@@ -436,7 +436,7 @@ stages:
     deps:
       - pipeline/__init__.py
       - pipeline/assets/onelegjump.xml
-      - pipeline/config.py
+      - pipeline/config
       - pipeline/control
       - pipeline/corrector
       - pipeline/data

@@ -9,15 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from pipeline.reporting.report import (
-    FIGURE_NAMES,
-    README_BEGIN,
-    README_END,
-    experts_table,
-    readme_results,
-    results_table,
-    update_readme,
-)
+from pipeline.reporting.readme import README_BEGIN, README_END, readme_results, update_readme
+from pipeline.reporting.report import FIGURE_NAMES
+from pipeline.reporting.tables import experts_table, results_table
 from tests.conftest import RELEASE, ROOT
 
 pytestmark = pytest.mark.integration
@@ -112,7 +106,9 @@ def test_a_figure_over_no_episodes_is_null_in_json_and_na_in_the_report(tmp_path
     """The apex of a cycle no env reached is NaN: written as JSON null (strict JSON), read back as
     NaN, printed n/a and skipped by the plots (a null once crashed the cycles plot)."""
     from pipeline.io import write_json
-    from pipeline.reporting.report import _null_to_nan, cycles_table, plot_cycles
+    from pipeline.reporting.plots import plot_cycles
+    from pipeline.reporting.report import _null_to_nan
+    from pipeline.reporting.tables import cycles_table
 
     cell = json.loads((ROOT / "reports/metrics.json").read_text())["hard"]["nominal_5_cycles"]
     cell = {**cell, "apex_m_mean_per_cycle": [2.3, 2.0, float("nan"), float("nan"), float("nan")],

@@ -131,7 +131,8 @@ def report_cmd(
     """
     from pipeline.config import load_params
     from pipeline.evaluation.matrix import VARIANTS, record_trajectories, save_trajectories
-    from pipeline.reporting.report import build_report, update_readme
+    from pipeline.reporting.readme import update_readme
+    from pipeline.reporting.report import build_report
 
     p = load_params(params)
     cdir = correctors or controller / "corrector"

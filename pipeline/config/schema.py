@@ -1,35 +1,15 @@
-"""Typed view of ``params.yaml``: every knob, validated once, with errors that name the key.
-
-``load_params()`` returns a :class:`Params`; each section is a frozen dataclass so a mistyped or
-missing key fails at load time (``ConfigError: params.yaml: missing key 'phases.flight.omega.h'``)
-rather than deep inside a training run.
-"""
+"""The typed sections of ``params.yaml``: one frozen dataclass per block, with the few training
+procedures that read them (:meth:`Params.budget`, :meth:`Params.finetune_leg`, ...). Parsing and
+validation are in :mod:`pipeline.config.load`."""
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import types
-import typing
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any, ClassVar
 
-import yaml
-
+from pipeline.config.names import check_phase
 from pipeline.errors import ConfigError
-
-PHASES: tuple[str, ...] = ("pushoff", "flight", "landing")
-PHASE_IDS: dict[str, int] = {"pushoff": 1, "flight": 2, "landing": 3}
-#: phase id -> name (1 push-off, 2 flight, 3 landing): the folder of each expert in a controller
-PHASE_NAMES: dict[int, str] = {i: n for n, i in PHASE_IDS.items()}
-#: the transitions, named by the phases they join (3 -> 1 landing to push-off, 1 -> 2, 2 -> 3)
-TRANSITIONS: tuple[str, ...] = ("t31", "t12", "t23")
-TRANSITION_PHASES: dict[str, tuple[int, int]] = {"t31": (3, 1), "t12": (1, 2), "t23": (2, 3)}
-#: one jump cycle 1 -> 2 -> 3 -> 1 in the evaluation, s (a cycle takes ~1.4 s): the time a start
-#: bank and the matrix give each cycle
-CYCLE_SECONDS = 6.0
-DEFAULT_PARAMS = Path("params.yaml")
 
 
 @dataclass(frozen=True)
@@ -526,136 +506,6 @@ class Params:
                 omega=cfg.omega if ft.omega is None else ft.omega,
             ),
         )
-
-
-def check_phase(name: str) -> str:
-    if name not in PHASES:
-        raise ConfigError(f"unknown phase {name!r}; expected one of {', '.join(PHASES)}")
-    return name
-
-
-def _convert(tp: Any, value: Any, key: str) -> Any:
-    origin = typing.get_origin(tp)
-    if origin in (typing.Union, types.UnionType):
-        args = [a for a in typing.get_args(tp) if a is not type(None)]
-        if value is None:
-            return None
-        return _convert(args[0], value, key)
-    if dataclasses.is_dataclass(tp):
-        return _build(tp, value, key)
-    if origin is tuple:
-        if not isinstance(value, list | tuple):
-            raise ConfigError(f"params.yaml: {key!r} must be a list, got {value!r}")
-        args = typing.get_args(tp)
-        n = len(value) if args[-1] is Ellipsis else len(args)
-        six = key.endswith(("joint_angles", "joint_offset", "joint_vel_offset"))
-        if len(value) != n or (six and len(value) != 6):
-            want = 6 if six else n
-            raise ConfigError(f"params.yaml: {key!r} must have {want} numbers, got {len(value)}")
-        return tuple(_convert(args[0], v, f"{key}[{i}]") for i, v in enumerate(value))
-    if origin is dict:
-        if not isinstance(value, dict):
-            raise ConfigError(f"params.yaml: {key!r} must be a mapping, got {value!r}")
-        if key.endswith(("windows", "ramp_steps")):
-            _check_keys(key, value, TRANSITIONS)
-        out = {k: _convert(float, v, f"{key}.{k}") for k, v in value.items()}
-        if key.endswith("windows"):  # a window of no length never closes: the harvest would spin
-            bad = [k for k, v in out.items() if v <= 0]
-            if bad:
-                raise ConfigError(f"params.yaml: '{key}.{bad[0]}' must be > 0 s, got {out[bad[0]]}")
-        return out
-    if tp is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(f"params.yaml: {key!r} must be true/false, got {value!r}")
-        return value
-    if tp in (int, float):
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConfigError(f"params.yaml: {key!r} must be a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ConfigError(f"params.yaml: {key!r} must be a finite number, got {value!r}")
-        if tp is int and float(value) != int(value):
-            raise ConfigError(f"params.yaml: {key!r} must be an integer, got {value!r}")
-        return tp(value)
-    if tp is str:
-        if not isinstance(value, str):
-            raise ConfigError(f"params.yaml: {key!r} must be a string, got {value!r}")
-        return value
-    return value
-
-
-def _build(cls: Any, raw: Any, prefix: str) -> Any:
-    if not isinstance(raw, dict):
-        raise ConfigError(f"params.yaml: {prefix or 'top level'!r} must be a mapping")
-    hints = typing.get_type_hints(cls)
-    kwargs: dict[str, Any] = {}
-    names = {f.name for f in dataclasses.fields(cls)}
-    for f in dataclasses.fields(cls):
-        key = f"{prefix}.{f.name}" if prefix else f.name
-        if f.name == "extra":
-            continue
-        if f.name not in raw:
-            has_default = f.default is not dataclasses.MISSING
-            if has_default:
-                continue
-            raise ConfigError(f"params.yaml: missing key {key!r}")
-        kwargs[f.name] = _convert(hints[f.name], raw[f.name], key)
-    unknown = [k for k in raw if k not in names]
-    if "extra" in names:
-        kwargs["extra"] = {k: raw[k] for k in unknown}
-    elif unknown:
-        key = f"{prefix}.{unknown[0]}" if prefix else unknown[0]
-        raise ConfigError(f"params.yaml: unknown key {key!r}")
-    return cls(**kwargs)
-
-
-def _check_keys(key: str, value: dict[str, Any], names: tuple[str, ...]) -> None:
-    missing = [k for k in names if k not in value]
-    unknown = [k for k in value if k not in names]
-    if missing or unknown:
-        bad = missing[0] if missing else unknown[0]
-        what = "missing" if missing else "unknown"
-        raise ConfigError(f"params.yaml: {what} key '{key}.{bad}' (keys: {names})")
-
-
-def _check_reward_keys(params: Params) -> None:
-    """Every phase's ``omega`` and ``weights`` name the same reward terms as the push-off's weights
-    (which terms exist is the registry's, :data:`pipeline.task.rewards.TERMS`, checked per phase
-    task)."""
-    names = tuple(params.phases.pushoff.weights)
-    for ph in PHASES:
-        cfg = getattr(params.phases, ph)
-        _check_keys(f"phases.{ph}.omega", cfg.omega, names)
-        _check_keys(f"phases.{ph}.weights", cfg.weights, names)
-    ft = params.phases.pushoff.finetune
-    if ft is not None and ft.omega is not None:
-        _check_keys("phases.pushoff.finetune.omega", ft.omega, names)
-
-
-def parse_params(raw: dict[str, Any]) -> Params:
-    """Validate a raw params mapping (as read from YAML) into :class:`Params`."""
-    params = _build(Params, raw, "")
-    _check_reward_keys(params)
-    return params
-
-
-def load_params(path: str | Path = DEFAULT_PARAMS) -> Params:
-    """Read and validate ``params.yaml``. Raises :class:`ConfigError` naming the bad key."""
-    path = Path(path)
-    if not path.exists():
-        raise ConfigError(f"params file not found: {path}")
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc.__class__.__name__})") from None
-    try:
-        return parse_params(raw or {})
-    except ConfigError as exc:  # name the file read, not always params.yaml
-        msg = str(exc).removeprefix("params.yaml: ")
-        raise ConfigError(msg if msg.startswith(f"{path}: ") else f"{path}: {msg}") from None
-
-
-def load_raw(path: str | Path = DEFAULT_PARAMS) -> dict[str, Any]:
-    return yaml.safe_load(Path(path).read_text()) or {}
 
 
 @dataclass(frozen=True)

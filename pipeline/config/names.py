@@ -1,0 +1,23 @@
+"""The names every layer shares: the phases, the transitions between them and the jump cycle's
+length. Defined here once; the rest of the pipeline imports them."""
+
+from __future__ import annotations
+
+from pipeline.errors import ConfigError
+
+PHASES: tuple[str, ...] = ("pushoff", "flight", "landing")
+PHASE_IDS: dict[str, int] = {"pushoff": 1, "flight": 2, "landing": 3}
+#: phase id -> name (1 push-off, 2 flight, 3 landing): the folder of each expert in a controller
+PHASE_NAMES: dict[int, str] = {i: n for n, i in PHASE_IDS.items()}
+#: the transitions, named by the phases they join (3 -> 1 landing to push-off, 1 -> 2, 2 -> 3)
+TRANSITIONS: tuple[str, ...] = ("t31", "t12", "t23")
+TRANSITION_PHASES: dict[str, tuple[int, int]] = {"t31": (3, 1), "t12": (1, 2), "t23": (2, 3)}
+#: one jump cycle 1 -> 2 -> 3 -> 1 in the evaluation, s (a cycle takes ~1.4 s): the time a start
+#: bank and the matrix give each cycle
+CYCLE_SECONDS = 6.0
+
+
+def check_phase(name: str) -> str:
+    if name not in PHASES:
+        raise ConfigError(f"unknown phase {name!r}; expected one of {', '.join(PHASES)}")
+    return name
