@@ -9,11 +9,12 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from pipeline.config import TRANSITIONS
-from pipeline.evaluation.matrix import RECORDED, VARIANTS
+from pipeline.evaluation.matrix import VARIANTS
 from pipeline.reporting.tables import PAPER, landing_scatter
+from pipeline.task.disturbance import NOMINAL, Disturbance
 
-#: the trajectory conditions the plots show (the ones the evaluation records)
-TRAJ_CONDITIONS = RECORDED
+#: the report's trajectory conditions (the plots' rows): name -> start disturbance
+TRAJ_CONDITIONS = {"nominal": NOMINAL, "disturbed": Disturbance.table2(1.0)}
 COLORS = {"hard": "tab:red", "teacher": "tab:gray", "bc": "tab:orange", "rl": "tab:blue"}
 
 
