@@ -229,6 +229,25 @@ def test_landing_hop_rule_and_settle(params):
     assert not early.success.any()
 
 
+def test_landing_min_knee_settles_only_crouched(params):
+    """``settle.min_knee``: a settled end of the window also needs the knee bent that much; None
+    (the default) settles any knee, straight included."""
+    import dataclasses
+
+    from pipeline.robot import state as S
+
+    st = np.zeros((3, 22))
+    st[:, S.H] = 1.72
+    st[:, S.KNEE] = [-0.08, 0.29, 0.31]  # locked straight (the released landing), just short, bent
+    steps = np.full(3, params.phase("landing").max_steps)
+    args = (st, np.zeros(3), np.full(3, 0.5), steps, np.zeros(3), np.ones(3, bool))
+    assert PhaseTask("landing", params).outcome(*args).success.tolist() == [True, True, True]
+    cfg = params.phase("landing")
+    cfg = dataclasses.replace(cfg, settle=dataclasses.replace(cfg.settle, min_knee=0.3))
+    p = dataclasses.replace(params, phases=dataclasses.replace(params.phases, landing=cfg))
+    assert PhaseTask("landing", p).outcome(*args).success.tolist() == [False, False, True]
+
+
 def _with_init(params, phase, **init):
     import dataclasses
 

@@ -49,6 +49,19 @@ def test_settle_guard(cfg):
     assert nxt(cfg, 3, st(h=hmax + 1e-3, vx=0.0), t=t) == 3  # standing too tall
 
 
+def test_settle_min_knee_guard(cfg):
+    """``settle_min_knee``: 3 -> 1 also needs the knee bent that much (None: any knee)."""
+    import dataclasses
+
+    t, hmax = cfg.settle_min_time, cfg.settle_max_height
+    straight, bent = st(h=hmax), st(h=hmax)
+    straight[0, S.KNEE], bent[0, S.KNEE] = -0.08, 0.5
+    assert cfg.settle_min_knee is None and nxt(cfg, 3, straight, t=t) == 1
+    c = dataclasses.replace(cfg, settle_min_knee=0.3)
+    assert nxt(c, 3, straight, t=t) == 3
+    assert nxt(c, 3, bent, t=t) == 1
+
+
 def test_guards_only_fire_from_their_phase(cfg):
     # a takeoff-like state in landing, a descending state in push-off: nothing happens
     assert nxt(cfg, 3, st(vz=2.0), foot=0.5, t=0.1) == 3

@@ -99,6 +99,9 @@ class SettleConfig:
     max_speed: float
     max_tilt_deg: float
     max_foot_lift: float  # m: after touchdown, the foot higher than this = a hop (ends the episode)
+    #: extension (issue 20): settled also needs the knee bent at least this much (rad; the
+    #: push-off's crouches bend it 0.3-1.2), so the landing ends ready to jump. None: any knee
+    min_knee: float | None = None
 
 
 @dataclass(frozen=True)
@@ -518,6 +521,8 @@ class TransitionConfig:
     settle_min_time: float
     settle_max_height: float
     windows: dict[str, float]
+    #: extension (issue 20): 3 -> 1 also needs the knee bent at least this much (rad). None: any knee
+    settle_min_knee: float | None = None
     #: the cycle starts with a 3 -> 1 switch: the robot starts where a landing ends (crouched on its
     #: foot), so the first push-off opens the t31 window like every later one (s_switch = the start)
     start_window: bool = False

@@ -84,6 +84,8 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
     for k, neutral in _HASH_OPTIONAL_PHASE.items():
         if ph.get(k) == neutral:
             del ph[k]
+    if ph.get("settle") and ph["settle"].get("min_knee") is None:
+        ph["settle"].pop("min_knee", None)  # added later: experts trained before keep their hashes
     ppo = asdict(params.train.ppo)
     if ppo.get("update_threads") == 1:  # the default: hashes of experts trained before it stay
         del ppo["update_threads"]

@@ -41,6 +41,7 @@ ROLL, PITCH, YAW = 4, 5, 6
 ANG_VEL = slice(7, 10)
 JOINT_POS = slice(10, 16)
 JOINT_VEL = slice(16, 22)
+KNEE = 14  # q5, the knee (flexion +)
 assert len(STATE_NAMES) == STATE_DIM
 
 

@@ -18,7 +18,8 @@ Extension (``success_bonus``, landing): a settled end of the window is paid ``su
 rewards more; without it the landing expert learns to hop on (a stable one-legged gait that keeps
 collecting step rewards) instead of settling.
 * landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
-  Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``.
+  Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``
+  (and, with ``settle.min_knee``, extension, the knee bent at least that much: ready to jump again).
 
 Landing also ends, unsettled, at a hop: the foot more than ``settle.max_foot_lift`` above the
 floor after it has touched down (without this rule the expert learns to hop on, pogo-style).
@@ -252,6 +253,8 @@ class PhaseTask:
                 & (speed < settle.max_speed)
                 & (tilt_now < np.deg2rad(settle.max_tilt_deg))
             )
+            if settle.min_knee is not None:  # ends crouched, ready to jump (extension)
+                success &= state[:, S.KNEE] >= settle.min_knee
         if self.cfg.end_bonus:
             bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
             if self.cfg.end_bonus_angmom_cut and angmom_xy is not None:

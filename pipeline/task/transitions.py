@@ -10,7 +10,8 @@ current phase and the robot's height) with these guards, thresholds in ``params.
   moves up (vz > ``takeoff_min_vz``);
 * **2 -> 3 (landing preparation)**: descending (vz < 0) with the top below ``landing_prep_height``;
 * **3 -> 1 (ready to push again)**: at least ``settle_min_time`` after the 2 -> 3 switch, |v| below
-  ``settle_speed`` and the top no higher than ``settle_max_height`` (crouched), so jumps repeat.
+  ``settle_speed`` and the top no higher than ``settle_max_height`` (crouched), so jumps repeat;
+  with ``settle_min_knee`` (extension) the knee also bent at least that much.
 
 Each switch opens a transition window (0.2 s after 3 -> 1, 0.5 s after 1 -> 2, 1.0 s after 2 -> 3).
 With ``start_window`` a cycle's start counts as a 3 -> 1 switch (the robot starts crouched, where a
@@ -70,6 +71,8 @@ def next_phase(
         & (speed < cfg.settle_speed)
         & (h <= cfg.settle_max_height)
     )
+    if cfg.settle_min_knee is not None:
+        settled &= state[:, S.KNEE] >= cfg.settle_min_knee
     out = phase.copy()
     out[up] = 2
     out[prep] = 3
