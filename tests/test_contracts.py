@@ -134,3 +134,33 @@ def test_corrector_env_pays_imitation_and_the_touchdown_bonus(params):
     paid = np.abs(td) > 1e-5
     assert (paid.sum(axis=0) == 1).all()  # once per env: its first touchdown
     assert ((td[paid] > 0) & (td[paid] <= 20.0)).all()
+
+
+@pytest.mark.parametrize("cycles", [1, 2])
+def test_corrector_env_episodes_are_the_evaluations_k_cycles(params, cycles):
+    """``corrector.rl.cycles``: with no correction an episode succeeds exactly where the evaluation's
+    hard switching completes K cycles on the same starts, and it is paid the success bonus at every
+    completed cycle (the touchdown bonus too, once per cycle)."""
+    from pipeline.corrector.env import CorrectorEnv
+    from pipeline.evaluation.matrix import evaluate
+    from pipeline.experts.policy import load_experts
+
+    n, seed = 12, 5
+    p = _rl(params, cycles=cycles, success_bonus=1000.0, end_bonus=False, touchdown_bonus=500.0)
+    env = CorrectorEnv(load_experts(RELEASE), p, num_envs=n, seed=seed, disturbance=NOMINAL)
+    env.reset()
+    success, ended = np.zeros(n, bool), np.zeros(n, bool)
+    big, huge = np.zeros(n, np.int64), np.zeros(n, np.int64)
+    for _ in range(env.max_steps):
+        _, r, done, infos = env.step(np.zeros((n, 6), np.float32))
+        live = ~ended
+        big[live] += (r[live] > 5) & (r[live] < 900)  # a touchdown bonus (step rewards are < 3)
+        huge[live] += r[live] > 900  # a completed cycle's success bonus
+        for i in np.flatnonzero(done & live):
+            success[i], ended[i] = infos[i]["is_success"], True
+        if ended.all():
+            break
+    cell = evaluate(RELEASE, params, episodes=n, seed=seed, cycles=cycles)
+    assert success.mean() == pytest.approx(cell["success_rate"])
+    assert (huge[success] == cycles).all() and (big[success] == cycles).all()
+    assert env.max_steps == cycles * params.corrector.rl.max_steps

@@ -230,8 +230,8 @@ def test_landing_hop_rule_and_settle(params):
 
 
 def test_landing_min_knee_settles_only_crouched(params):
-    """``settle.min_knee``: a settled end of the window also needs the knee bent that much; None
-    (the default) settles any knee, straight included."""
+    """``settle.min_knee``: a settled end of the window also needs the knee bent that much, and its
+    bonus grows with the bend; None (the default) settles any knee, straight included."""
     import dataclasses
 
     from pipeline.robot import state as S
@@ -245,7 +245,11 @@ def test_landing_min_knee_settles_only_crouched(params):
     cfg = params.phase("landing")
     cfg = dataclasses.replace(cfg, settle=dataclasses.replace(cfg.settle, min_knee=0.3))
     p = dataclasses.replace(params, phases=dataclasses.replace(params.phases, landing=cfg))
-    assert PhaseTask("landing", p).outcome(*args).success.tolist() == [False, False, True]
+    out = PhaseTask("landing", p).outcome(*args)
+    assert out.success.tolist() == [False, False, True]
+    # the success bonus is graded by the knee: none straight, 29/30 of it just short, all of it bent
+    sb = params.phase("landing").success_bonus
+    np.testing.assert_allclose(out.bonus_steps, [0.0, sb * 0.29 / 0.3, sb])
 
 
 def _with_init(params, phase, **init):

@@ -350,6 +350,14 @@ class RLConfig:
     #: exp(-touchdown_omega |CoM - foot|_xy^2); that offset decides the landing (docs/experiments.md)
     touchdown_bonus: float = 0.0
     touchdown_omega: float = 100.0
+    #: jump cycles per episode (extension, issue 20): success = this many cycles without a fall, the
+    #: success bonus and the touchdown bonus paid in every cycle, ``max_steps`` per cycle; with 2 or
+    #: more the corrector cannot trade the next jump for this landing
+    cycles: int = 1
+
+    def __post_init__(self) -> None:
+        if self.cycles < 1:
+            raise ConfigError(f"params.yaml: 'corrector.rl.cycles' must be >= 1, got {self.cycles}")
 
 
 @dataclass(frozen=True)

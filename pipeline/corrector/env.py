@@ -1,12 +1,12 @@
 """The corrector's RL environment: the frozen experts and the manager drive N robots through jump
 cycles; PPO's action is the corrector's output, applied inside the transition windows only.
 
-One episode is one jump cycle of the composed controller
+One episode is ``corrector.rl.cycles`` jump cycles (default one) of the composed controller
 (:class:`pipeline.control.composed.ComposedController`),
 from a push-off start with the Table 2 disturbance times a factor drawn per start from
 ``corrector.rl.disturb_scale`` (seed ``corrector.rl.seed``, disjoint from the evaluation seeds),
-until the t31 window after the 3 -> 1 switch has run (success), a fall or blow-up, or
-``corrector.rl.max_steps``. The evaluation's success rule, exactly.
+until the t31 window after the last cycle's 3 -> 1 switch has run (success), a fall or blow-up, or
+``cycles x corrector.rl.max_steps``. The evaluation's success rule over K cycles, exactly.
 
 Per step, for env i: observation = :func:`pipeline.corrector.corrector_obs` of the active window
 (outside a window: a_diff, s_switch and the extras zero, and the action has no effect);
@@ -69,7 +69,9 @@ class CorrectorEnv(SingleObjectVecEnv):
         self._actions: np.ndarray | None = None
         self._obs: Observation | None = None
         self.steps = np.zeros(num_envs, np.int64)
-        self.touched = np.zeros(num_envs, bool)  # this cycle's first touchdown has happened
+        self.cycles = np.zeros(num_envs, np.int64)  # cycles this episode has completed
+        self.armed = np.zeros(num_envs, bool)  # switched 2 -> 3, the cycle's touchdown still to come
+        self.max_steps = self.rl.max_steps * self.rl.cycles
         self.stats = CycleStats()
 
     # ------------------------------------------------------------------ observations
@@ -95,7 +97,8 @@ class CorrectorEnv(SingleObjectVecEnv):
     def reset(self) -> np.ndarray:
         self.ctl.reset()
         self.steps[:] = 0
-        self.touched[:] = False
+        self.cycles[:] = 0
+        self.armed[:] = False
         return self._observe()
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -111,15 +114,17 @@ class CorrectorEnv(SingleObjectVecEnv):
         imitation = np.exp(-np.sum((rec.a_select - rec.a_final) ** 2, axis=1))
         reward = rec.reward + self.rl.imitation_weight * imitation
         failed = rec.fall | rec.blowup
-        success = ctl.cycle_done(rec)
-        truncated = (self.steps >= self.rl.max_steps) & ~failed & ~success
-        bonus = self.rl.success_bonus + (
-            np.maximum(self.rl.max_steps - self.steps, 0) * reward if self.rl.end_bonus else 0.0
-        )
-        reward = reward + np.where(success, bonus, 0.0)
+        cycle = ctl.cycle_done(rec)
+        self.cycles += cycle
+        success = cycle & (self.cycles >= self.rl.cycles)
+        truncated = (self.steps >= self.max_steps) & ~failed & ~success
+        end = np.maximum(self.max_steps - self.steps, 0) * reward if self.rl.end_bonus else 0.0
+        sb = self.rl.success_bonus  # paid at every completed cycle; the end bonus at the last
+        reward = reward + np.where(success, sb + end, np.where(cycle, sb, 0.0))
+        self.armed |= rec.switched == 2
         if self.rl.touchdown_bonus:
-            td = ctl.landed & ~self.touched & (ctl.sim.foot_min_z() < self.params.env.foot_contact_eps)
-            self.touched |= td
+            td = self.armed & (ctl.sim.foot_min_z() < self.params.env.foot_contact_eps)
+            self.armed &= ~td
             off2 = np.sum(ctl.sim.kinematics().com_foot_xy() ** 2, axis=1)
             reward = reward + np.where(
                 td, self.rl.touchdown_bonus * np.exp(-self.rl.touchdown_omega * off2), 0.0
@@ -144,7 +149,8 @@ class CorrectorEnv(SingleObjectVecEnv):
         self.stats.add_episodes(success[ids], failed[ids], self.steps[ids])
         ctl.respawn(ids)
         self.steps[ids] = 0
-        self.touched[ids] = False
+        self.cycles[ids] = 0
+        self.armed[ids] = False
         return self._observe(), reward.astype(np.float32), done, infos
 
     def seed(self, seed: int | None = None) -> list[int | None]:

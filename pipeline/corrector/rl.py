@@ -75,6 +75,8 @@ def train_rl(
     meta = corrector_meta(params, "rl", rl.seed, init_from=str(bc_dir), bc_val_loss=bc_meta.get("val_loss"),
                  disturb_scale=list(rl.disturb_scale), imitation_weight=rl.imitation_weight,
                  success_bonus=rl.success_bonus, total_timesteps=total_timesteps)  # fmt: skip
+    if rl.cycles != 1:  # only when set: correctors trained on one cycle keep their meta
+        meta["cycles"] = rl.cycles
     rows: list[dict[str, Any]] = []
     wall_offset, done = 0.0, 0
     if resume and (ckpt / "model.zip").exists():

@@ -19,7 +19,9 @@ rewards more; without it the landing expert learns to hop on (a stable one-legge
 collecting step rewards) instead of settling.
 * landing (3): from a descending state just above the floor, for ``max_steps`` (1 s).
   Success ("settled"): no fall and, at the end, |v| < ``settle.max_speed`` and tilt < ``settle.max_tilt_deg``
-  (and, with ``settle.min_knee``, extension, the knee bent at least that much: ready to jump again).
+  (and, with ``settle.min_knee``, extension, the knee bent at least that much: ready to jump again;
+  the success bonus is then paid for a settle with the knee at q5 in the share clip(q5 / min_knee, 0, 1),
+  so that a policy settling straight-kneed is pulled towards the crouch step by step).
 
 Landing also ends, unsettled, at a hop: the foot more than ``settle.max_foot_lift`` above the
 floor after it has touched down (without this rule the expert learns to hop on, pogo-style).
@@ -234,6 +236,7 @@ class PhaseTask:
         succ_cfg = self.params.phases.success
         tilt_now = np.maximum(np.abs(state[:, S.ROLL]), np.abs(state[:, S.PITCH]))
         event = np.zeros(n, bool)
+        paid = None  # the share of the success bonus each env is paid (default: 1 at a success)
         if self.phase == "pushoff":
             event = takeoff(foot_min_z, state, self.params.transitions) & ~fall
             terminated = event | fall
@@ -254,7 +257,9 @@ class PhaseTask:
                 & (tilt_now < np.deg2rad(settle.max_tilt_deg))
             )
             if settle.min_knee is not None:  # ends crouched, ready to jump (extension)
-                success &= state[:, S.KNEE] >= settle.min_knee
+                knee = state[:, S.KNEE]
+                paid = success * np.clip(knee / settle.min_knee, 0.0, 1.0)  # graded: bent half-way, half
+                success &= knee >= settle.min_knee
         if self.cfg.end_bonus:
             bonus = np.where(event, np.maximum(self.cfg.max_steps - steps, 0), 0).astype(float)
             if self.cfg.end_bonus_angmom_cut and angmom_xy is not None:
@@ -262,7 +267,7 @@ class PhaseTask:
                 excess = np.clip((angmom_xy - free) / (full - free), 0.0, 1.0)
                 bonus *= 1.0 - self.cfg.end_bonus_angmom_cut * excess
         if self.cfg.success_bonus:
-            bonus = bonus + np.where(success, self.cfg.success_bonus, 0.0)
+            bonus = bonus + self.cfg.success_bonus * (success if paid is None else paid)
         truncated = timeout & ~terminated
         return PhaseOutcome(terminated, truncated, success, fall, bonus)
 
