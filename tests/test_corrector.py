@@ -219,3 +219,30 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     with_label = touchdown_offset(load_experts(RELEASE), params, offsets=first, **args)
     without = touchdown_offset(load_experts(RELEASE), params, offsets=np.zeros((20, 6)), **args)
     assert (with_label <= without + 1e-9).all()
+
+
+def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):
+    """``corrector.rl.critic_warmup_updates``: the first updates train the critic only, so the actor
+    (its encoders and log_std included) is still exactly BC's; after them it learns, at the ramp's
+    reduced rate first."""
+    from pipeline.corrector.net import load_corrector
+
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["rl"].update(critic_warmup_updates=2, lr_ramp_updates=4, lr_ramp_start=0.1)
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump(raw, sort_keys=False))
+    w0 = load_corrector(bc_dir).model.policy.state_dict()
+    runs = {}
+    for steps in (12800, 19200):  # 2 updates (warm-up only), 3 (one actor update)
+        out = tmp_path / f"rl{steps}"
+        jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+             "--timesteps", str(steps), "--params", str(params))  # fmt: skip
+        runs[steps] = load_corrector(out).model.policy.state_dict()
+        meta = json.loads((out / "meta.json").read_text())
+        assert meta["critic_warmup_updates"] == 2 and meta["lr_ramp_updates"] == 4
+    actor = [k for k in w0 if not k.startswith(("value_net", "mlp_extractor.value_net", "log_std"))]
+    critic = [k for k in w0 if k.startswith(("value_net", "mlp_extractor.value_net"))]
+    for k in actor:
+        np.testing.assert_array_equal(runs[12800][k].numpy(), w0[k].numpy(), err_msg=k)
+    assert any(not np.allclose(runs[12800][k].numpy(), w0[k].numpy()) for k in critic)
+    assert any(not np.allclose(runs[19200][k].numpy(), w0[k].numpy()) for k in actor if "weight" in k)

@@ -354,10 +354,25 @@ class RLConfig:
     #: success bonus and the touchdown bonus paid in every cycle, ``max_steps`` per cycle; with 2 or
     #: more the corrector cannot trade the next jump for this landing
     cycles: int = 1
+    #: keep BC's skill when PPO starts (extension, issue 20; :class:`pipeline.corrector.rl.KeepBC`):
+    #: the first ``critic_warmup_updates`` PPO updates train the critic only (the actor, its shared
+    #: encoders and log_std frozen: the policy is exactly BC's), then the learning rate ramps
+    #: linearly from ``lr_ramp_start`` x its value to its value over ``lr_ramp_updates`` updates
+    critic_warmup_updates: int = 0
+    lr_ramp_updates: int = 0
+    lr_ramp_start: float = 0.1
 
     def __post_init__(self) -> None:
         if self.cycles < 1:
             raise ConfigError(f"params.yaml: 'corrector.rl.cycles' must be >= 1, got {self.cycles}")
+        if self.critic_warmup_updates < 0 or self.lr_ramp_updates < 0:
+            raise ConfigError(
+                "params.yaml: 'corrector.rl.critic_warmup_updates' and 'lr_ramp_updates' must be >= 0"
+            )
+        if not 0.0 < self.lr_ramp_start <= 1.0:
+            raise ConfigError(
+                f"params.yaml: 'corrector.rl.lr_ramp_start' must be in (0, 1], got {self.lr_ramp_start}"
+            )
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,8 @@ from typing import Any
 
 import torch
 from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.utils import ConstantSchedule
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from pipeline.config import TRANSITIONS, Params
@@ -34,6 +36,45 @@ RL_FIELDS = (
     "in_window_share",
     *(f"correction_abs_mean/{t}" for t in TRANSITIONS),
 )
+
+
+class KeepBC(BaseCallback):
+    """PPO from a BC actor without unlearning it (``corrector.rl.critic_warmup_updates``,
+    ``lr_ramp_updates``, ``lr_ramp_start``). The BC start has no critic: its first advantages are
+    noise, and at full learning rate PPO's first updates move the actor away from what BC learned.
+
+    * update u < ``warmup``: only the critic's own layers (``mlp_extractor.value_net``,
+      ``value_net``) learn; the shared encoders, the actor and ``log_std`` are frozen, so the
+      rollouts are BC's policy and the critic learns its values;
+    * then the learning rate is ``lr x (start + (1 - start) min(1, (u - warmup) / ramp))``.
+
+    The update count comes from the model's step counter, so a resumed run goes on where it was."""
+
+    def __init__(self, lr: float, *, warmup: int, ramp: int, start: float) -> None:
+        super().__init__()
+        self.lr, self.warmup, self.ramp, self.start = lr, warmup, ramp, start
+
+    def _critic_only(self, on: bool) -> None:
+        policy = self.model.policy
+        critic = {id(p) for m in (policy.mlp_extractor.value_net, policy.value_net) for p in m.parameters()}
+        for p in policy.parameters():
+            p.requires_grad_(not on or id(p) in critic)
+
+    def update_index(self) -> int:
+        """The index of the PPO update about to run (0-based)."""
+        return self.model.num_timesteps // (self.model.n_steps * self.model.n_envs) - 1
+
+    def _on_rollout_end(self) -> None:
+        u = self.update_index()
+        self._critic_only(u < self.warmup)
+        k = 1.0 if self.ramp <= 0 else min(1.0, max(0, u - self.warmup) / self.ramp)
+        self.model.lr_schedule = ConstantSchedule(self.lr * (self.start + (1.0 - self.start) * k))
+
+    def _on_training_end(self) -> None:
+        self._critic_only(False)
+
+    def _on_step(self) -> bool:
+        return True
 
 
 def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
@@ -92,6 +133,13 @@ def train_rl(
             )
         with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
             model.policy.log_std.fill_(params.corrector.net.log_std_init)
+    callbacks: list[BaseCallback] = [UpdateThreads(rl.ppo.update_threads)]
+    if rl.critic_warmup_updates or rl.lr_ramp_updates:
+        start = rl.lr_ramp_start if rl.lr_ramp_updates else 1.0
+        callbacks.append(KeepBC(rl.ppo.learning_rate, warmup=rl.critic_warmup_updates,
+                                ramp=rl.lr_ramp_updates, start=start))  # fmt: skip
+        meta.update(critic_warmup_updates=rl.critic_warmup_updates, lr_ramp_updates=rl.lr_ramp_updates,
+                    lr_ramp_start=start)  # fmt: skip
     cb = UpdateLogger(
         out_dir=out_dir,
         rows=rows,
@@ -104,7 +152,7 @@ def train_rl(
     if total_timesteps > done:
         model.learn(
             total_timesteps - done,
-            callback=[cb, UpdateThreads(rl.ppo.update_threads)],
+            callback=[cb, *callbacks],
             reset_num_timesteps=done == 0,
         )
     meta = {**meta, "timesteps": int(model.num_timesteps)}
