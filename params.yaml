@@ -109,6 +109,10 @@ phases:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
       max_tilt_deg: 10.0
       max_foot_lift: 0.03   # m; a hop after touchdown ends the episode unsettled (extension)
+      # settled also needs the knee (q5) bent >= this (rad; the push-off's crouches: 0.3-1.2), the
+      # success bonus paid in the share clip(q5 / min_knee, 0, 1) (extension, issue 20). null: any
+      # knee (a fine-tune of the released landing with 0.3 did not leave its straight knee, docs)
+      min_knee: null
     init:                   # the released flight expert's states at the 2 -> 3 switch, plus noise
       from_expert: models/experts/flight
       squat: [0.0, 0.0]
@@ -177,6 +181,7 @@ transitions:
   settle_speed: 0.3              # 3->1: |base velocity| below this (m/s) ...
   settle_min_time: 0.5           # ... at least this long after the 2->3 switch (s) ...
   settle_max_height: 1.78        # ... with the top no higher than this (crouched, ready to push)
+  settle_min_knee: null          # ... and the knee (q5) bent >= this (rad; null: any knee; extension)
   windows: {t31: 0.2, t12: 0.5, t23: 1.0}  # s after each switch (paper: 0.2, 0.5, 1.0)
   # the cycle starts with a 3 -> 1 switch (the robot starts crouched, where a landing ends), so the
   # first push-off has its t31 window like every later one: where Table 2's start errors can be met
@@ -251,6 +256,12 @@ corrector:
     end_bonus: true       # at success, the step reward for each step left to max_steps (extension)
     touchdown_bonus: 20.0 # at the first touchdown: x exp(-omega |CoM - foot|_xy^2) (extension)
     touchdown_omega: 100.0  # 1/m^2: 0.08 m off -> 0.5 (landings that far off settle half the time)
+    cycles: 1             # jump cycles per episode (max_steps each); 2+: it cannot trade the next jump
+    # keep BC's skill when PPO starts: critic-only updates first (actor frozen), then the learning
+    # rate ramps from lr_ramp_start x over lr_ramp_updates updates (0, 0: off; extension)
+    critic_warmup_updates: 0
+    lr_ramp_updates: 0
+    lr_ramp_start: 0.1
     checkpoint_every: 10
     ppo:
       n_steps: 64
