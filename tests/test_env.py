@@ -250,6 +250,10 @@ def test_landing_min_knee_settles_only_crouched(params):
     # the success bonus is graded by the knee: none straight, 29/30 of it just short, all of it bent
     sb = params.phase("landing").success_bonus
     np.testing.assert_allclose(out.bonus_steps, [0.0, sb * 0.29 / 0.3, sb])
+    from pipeline.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="settle.min_knee"):
+        dataclasses.replace(cfg.settle, min_knee=0.0)  # the bonus's share would divide by 0
 
 
 def _with_init(params, phase, **init):

@@ -103,6 +103,10 @@ class SettleConfig:
     #: push-off's crouches bend it 0.3-1.2), so the landing ends ready to jump. None: any knee
     min_knee: float | None = None
 
+    def __post_init__(self) -> None:
+        if self.min_knee is not None and not self.min_knee > 0:
+            raise ConfigError(f"params.yaml: 'settle.min_knee' must be > 0 rad or null, got {self.min_knee}")
+
 
 @dataclass(frozen=True)
 class FinetuneConfig:
