@@ -62,15 +62,19 @@ def curve_fields() -> tuple[str, ...]:
     )
 
 
-#: init options added after experts were released: left out of the hash while at these values,
-#: so an expert trained before the option existed keeps its hash
-_HASH_OPTIONAL_INIT = {"joint_vel_noise_keeps_angmom": False, "from_expert_noise": True}
-_HASH_OPTIONAL_PHASE = {
-    "end_bonus_angmom_cut": 0.0,
-    "end_bonus_angmom_free": 0.0,
-    "end_bonus_angmom_full": 1.5,
-    "finetune": None,
-    "capture_point": False,
+#: options added after experts were released, per part of the phase's config (None: the phase's own
+#: keys): left out of the hash while at these values, so an expert trained before they existed keeps
+#: its hash
+_HASH_OPTIONAL = {
+    "init": {"joint_vel_noise_keeps_angmom": False, "from_expert_noise": True},
+    "settle": {"min_knee": None},
+    None: {
+        "end_bonus_angmom_cut": 0.0,
+        "end_bonus_angmom_free": 0.0,
+        "end_bonus_angmom_full": 1.5,
+        "finetune": None,
+        "capture_point": False,
+    },
 }
 
 
@@ -78,14 +82,11 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
     """Short hash of everything that defines an expert: env, its phase, PPO settings (and, for the
     push-off's repeat leg, ``repeat``)."""
     ph = asdict(params.phase(phase))
-    for k, neutral in _HASH_OPTIONAL_INIT.items():
-        if ph["init"].get(k) == neutral:
-            del ph["init"][k]
-    for k, neutral in _HASH_OPTIONAL_PHASE.items():
-        if ph.get(k) == neutral:
-            del ph[k]
-    if ph.get("settle") and ph["settle"].get("min_knee") is None:
-        ph["settle"].pop("min_knee", None)  # added later: experts trained before keep their hashes
+    for part, optional in _HASH_OPTIONAL.items():
+        d = ph if part is None else ph.get(part)
+        for k, neutral in optional.items():
+            if d is not None and k in d and d[k] == neutral:
+                del d[k]
     ppo = asdict(params.train.ppo)
     if ppo.get("update_threads") == 1:  # the default: hashes of experts trained before it stay
         del ppo["update_threads"]
