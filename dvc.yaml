@@ -389,6 +389,8 @@ stages:
       - corrector.search
       - corrector.net.max_correction
       - evaluate
+    outs:
+      - reports/trajectories.npz
     metrics:
       - reports/metrics.json:
           cache: false
@@ -451,6 +453,7 @@ stages:
       - reports/metrics.json
       - reports/sweep.json
       - reports/experts.json
+      - reports/trajectories.npz
       - models/experts/pushoff
       - models/experts/flight
       - models/experts/landing

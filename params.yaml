@@ -283,6 +283,7 @@ evaluate:
   episodes: 100
   seeds: [1, 2, 3]
   max_time: 6.0
+  record_envs: 20         # trajectories kept for the report (seed 1, nominal and Table 2)
 
 # The disturbance sweep beyond the paper (DVC stage sweep -> reports/sweep.json): each variant at
 # Table 2 x each scale, on seed sets disjoint from the matrix's (200 episodes per point).
@@ -292,12 +293,9 @@ sweep:
   episodes: 100
   variants: [hard, teacher, bc, rl]
 
-# The report (jump report, DVC stage report -> reports/report.md, reports/figures/): trajectories
-# for the plots from `envs` envs per variant x condition on seed `seed`; env 0 is rendered.
+# The report (jump report, DVC stage report -> reports/report.md, reports/figures/): its plots and
+# video show the trajectories the evaluation recorded (evaluate.record_envs); this is how it renders.
 report:
-  seed: 9
-  envs: 20
-  seconds: 4.0            # two jump cycles take ~3 s
   render:
     width: 320
     height: 240

@@ -20,6 +20,7 @@ def main(
         correctors={v: Path(correctors) / v for v in ("bc", "rl")},
         metrics_path=Path(out) / "metrics.json",
         sweep_path=Path(out) / "sweep.json",
+        trajectories_path=Path(out) / "trajectories.npz",
         experts_path=Path(out) / "experts.json",
         out=Path(out),
         params=load_params(params_path),

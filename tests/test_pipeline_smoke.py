@@ -30,13 +30,9 @@ SMOKE = {
     "bench": {"env_steps": 20, "raw_steps": 2000, "dummyvec_steps": 10},
     "corrector": {"search": {"starts_smoke": 4, "grid": [-0.6, 0.6]}},
     "eval_experts": {"episodes": 10, "seeds": [1000, 2000]},
-    "evaluate": {"episodes": 4, "seeds": [1], "max_time": 1.6},  # a cycle takes ~1.4 s
+    "evaluate": {"episodes": 4, "seeds": [1], "max_time": 1.6, "record_envs": 2},  # a cycle: ~1.4 s
     "sweep": {"scales": [0.0, 1.0], "seeds": [4], "episodes": 4, "variants": ["hard", "rl"]},
-    "report": {
-        "envs": 2,
-        "seconds": 1.0,
-        "render": {"width": 64, "height": 48, "filmstrip_times": [0.0, 0.5]},
-    },
+    "report": {"render": {"width": 64, "height": 48, "filmstrip_times": [0.0, 0.5]}},
 }
 STAGES = [
     "bench_env",
@@ -213,7 +209,7 @@ def test_report_param_reruns_only_the_report(repro):
     copy, _ = repro
     assert "data and pipelines are up to date" in dvc(copy, "status").stdout.lower()
     p = yaml.safe_load((copy / "params.yaml").read_text())
-    p["report"]["envs"] = 3
+    p["report"]["render"]["width"] = 80
     (copy / "params.yaml").write_text(yaml.safe_dump(p, sort_keys=False))
     st = json.loads(dvc(copy, "status", "--json").stdout)
     assert set(st) == {"report"}, st

@@ -42,10 +42,11 @@ def test_update_readme_replaces_only_the_block(tmp_path):
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
-    """`jump report` on the released models with tiny trajectory and render budgets."""
+    """`jump report` on the released models with tiny trajectory and render budgets (the release
+    holds no recorded trajectories, so the evaluation records them first)."""
     tmp = tmp_path_factory.mktemp("report")
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
-    raw["report"].update(envs=2, seconds=1.0)
+    raw["evaluate"].update(record_envs=2, max_time=1.0)
     raw["report"]["render"].update(width=96, height=72, filmstrip_times=[0.0, 0.4, 0.8])
     params = tmp / "params.yaml"
     params.write_text(yaml.safe_dump(raw, sort_keys=False))
@@ -119,3 +120,26 @@ def test_a_figure_over_no_episodes_is_null_in_json_and_na_in_the_report(tmp_path
     assert "n/a" in cycles_table(metrics, "nominal_5_cycles")
     png = plot_cycles(metrics, "nominal_5_cycles", tmp_path / "cycles.png")
     assert png.stat().st_size > 1000
+
+
+def test_the_report_shows_the_evaluations_records_and_simulates_nothing(tmp_path, params, monkeypatch):
+    """The plots and the text come from the recorded file; a report that stepped a controller fails."""
+    import dataclasses
+
+    from pipeline.control import composed
+    from pipeline.evaluation.matrix import record_trajectories, save_trajectories
+    from pipeline.reporting.report import build_report
+
+    ev = dataclasses.replace(params.evaluate, seeds=(7,), max_time=1.0, record_envs=2)
+    p = dataclasses.replace(params, evaluate=ev)
+    traj = save_trajectories(tmp_path / "t.npz", record_trajectories(RELEASE, p, variants=["hard"]))
+
+    def no_sim(*a, **k):
+        raise AssertionError("the report simulated")
+
+    monkeypatch.setattr(composed.ComposedController, "__init__", no_sim)
+    md = build_report(controller=RELEASE, correctors={}, metrics_path=RELEASE / "corrector/eval.json",
+                      sweep_path=None, trajectories_path=traj, out=tmp_path / "out", params=p,
+                      render=False).read_text()  # fmt: skip
+    assert "the first 2 envs of evaluation seed 7" in md
+    assert (tmp_path / "out/figures/height.png").stat().st_size > 1000

@@ -1,11 +1,20 @@
-"""The one rollout loop (pipeline/control/rollout.py): what every consumer of the composed controller
-relies on."""
+"""The one rollout loop (pipeline/control/rollout.py) and the trajectories the evaluation records for
+the report (pipeline/evaluation/matrix.py): what every consumer of the composed controller relies on."""
+
+import dataclasses
 
 import numpy as np
 import pytest
 
 from pipeline.control.composed import ComposedController
 from pipeline.control.rollout import SwitchLog, Trajectory, record_fields, rollout
+from pipeline.evaluation.matrix import (
+    RECORDED,
+    evaluate_matrix,
+    load_trajectories,
+    record_trajectories,
+    save_trajectories,
+)
 from pipeline.experts.policy import load_experts
 from tests.conftest import RELEASE
 
@@ -72,3 +81,39 @@ def test_rollout_respawns_fallen_envs_only_when_asked(experts, params):
         # held dead without respawn; a fresh start (alive, next episode) with it
         assert ctl.alive.any() == respawn
         assert (ctl.episode > 0).any() == respawn
+
+
+def test_matrix_records_what_the_report_needs_and_the_cli_records_the_same(experts, params, tmp_path):
+    ev = dataclasses.replace(params.evaluate, episodes=4, seeds=(1,), max_time=1.0, record_envs=2)
+    p = dataclasses.replace(params, evaluate=ev)
+    recorded: dict = {}
+    evaluate_matrix(RELEASE, p, variants=("hard",), recorded=recorded)
+    assert set(recorded) == {("hard", c) for c in RECORDED}
+    rec = recorded[("hard", "disturbed")]
+    assert rec["seed"] == 1 and rec["success"].shape == (2,)
+    assert {"top", "h", "phase", "a_final", "a_trans", "qpos", "live"} <= set(rec["trajectory"])
+    assert rec["trajectory"]["qpos"].shape[1:] == (2, 13)
+    path = save_trajectories(tmp_path / "t.npz", recorded)
+    assert not list(tmp_path.glob(".*tmp*"))
+    back = load_trajectories(path)
+    for k, r in recorded.items():
+        assert back[k]["seed"] == r["seed"]
+        np.testing.assert_array_equal(back[k]["success"], r["success"])
+        for f, x in r["trajectory"].items():
+            np.testing.assert_array_equal(back[k]["trajectory"][f], x)
+        for f, x in r["points"].items():
+            np.testing.assert_array_equal(back[k]["points"][f], x)
+    # `jump report` on models without a recorded matrix records the same envs on the same starts
+    # (torch's batched inference differs in the last bits with the batch size: ~1e-7 after 1 s)
+    again = record_trajectories(RELEASE, p, variants=["hard"])
+    for k, r in recorded.items():
+        np.testing.assert_array_equal(again[k]["success"], r["success"])
+        t = min(len(again[k]["trajectory"]["qpos"]), len(r["trajectory"]["qpos"]))
+        np.testing.assert_allclose(again[k]["trajectory"]["qpos"][:t], r["trajectory"]["qpos"][:t], atol=1e-5)
+
+
+def test_missing_trajectories_are_one_clear_error(tmp_path):
+    from pipeline.errors import JumpError
+
+    with pytest.raises(JumpError, match="no recorded trajectories"):
+        load_trajectories(tmp_path / "none.npz")

@@ -114,6 +114,11 @@ def report_cmd(
         None, help="Evaluation matrix JSON (default: <controller>/corrector/eval.json; the stage: reports/)."
     ),
     sweep: Path | None = typer.Option(None, help="Sweep JSON (default: <controller>/corrector/sweep.json)."),
+    trajectories: Path | None = typer.Option(
+        None,
+        help="The evaluation's recorded trajectories (the evaluate stage: reports/trajectories.npz). "
+        "Default: trajectories.npz beside the matrix, else recorded now into <out>/.",
+    ),
     out: Path = typer.Option(Path("reports/quick"), help="Folder for report.md, results.md and figures/."),
     render: bool = typer.Option(True, help="Render the filmstrip and the video (MuJoCo offscreen, EGL)."),
     readme: Path | None = typer.Option(None, help="Also copy the results table into this README's block."),
@@ -125,18 +130,29 @@ def report_cmd(
     at the method without training. `dvc repro` runs it on the pipeline's own models (stage report).
     """
     from pipeline.config import load_params
+    from pipeline.evaluation.matrix import VARIANTS, record_trajectories, save_trajectories
     from pipeline.reporting.readme import update_readme
     from pipeline.reporting.report import build_report
 
+    p = load_params(params)
     cdir = correctors or controller / "corrector"
+    dirs = {v: cdir / v for v in ("bc", "rl") if (cdir / v / "model.zip").exists()}
+    metrics_path = metrics or controller / "corrector" / "eval.json"
+    traj = trajectories or metrics_path.parent / "trajectories.npz"
+    if trajectories is None and not traj.exists():  # the evaluation records them, on its first seed
+        variants = [v for v in VARIANTS if v in ("hard", "teacher") or v in dirs]
+        console.print(f"[dim]recording {', '.join(variants)} on {p.evaluate.record_envs} envs[/]")
+        recorded = record_trajectories(controller, p, variants=variants, corrector_dirs=dirs)
+        traj = save_trajectories(out / "trajectories.npz", recorded)
     path = build_report(
         controller=controller,
         correctors={v: cdir / v for v in ("bc", "rl") if (cdir / v).exists()},
-        metrics_path=metrics or controller / "corrector" / "eval.json",
+        metrics_path=metrics_path,
         sweep_path=sweep or controller / "corrector" / "sweep.json",
+        trajectories_path=traj,
         experts_path=controller / "eval.json",
         out=out,
-        params=load_params(params),
+        params=p,
         render=render,
         progress=lambda s: console.print(f"[dim]{s}[/]"),
     )

@@ -414,6 +414,8 @@ class EvaluateConfig:
     episodes: int
     seeds: tuple[int, ...]
     max_time: float
+    #: envs whose trajectories the matrix keeps (first seed; nominal and Table 2) for the report
+    record_envs: int = 20
 
 
 @dataclass(frozen=True)
@@ -448,12 +450,9 @@ class RenderConfig:
 
 @dataclass(frozen=True)
 class ReportConfig:
-    """``jump report``: trajectories of ``envs`` envs per variant x condition (seed ``seed``, not a
-    training or matrix seed) for the height, 3-D and correction plots; env 0 is rendered."""
+    """``jump report``: how the jump is rendered. Its trajectories are the evaluation's own
+    (``evaluate.record_envs``), read from ``reports/trajectories.npz``."""
 
-    seed: int
-    envs: int
-    seconds: float
     render: RenderConfig
 
 

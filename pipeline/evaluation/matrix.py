@@ -254,6 +254,92 @@ CONDITIONS: dict[str, tuple[Disturbance, int]] = {
 }
 
 
+#: the conditions whose trajectories the matrix keeps, on its first seed, for the report's plots and
+#: video (``reports/trajectories.npz``; the report reads them and simulates nothing itself)
+RECORDED = ("nominal", "disturbed")
+
+
+def _split_record(cell: dict[str, Any], envs: int) -> tuple[dict[str, Any], dict[str, Any]]:
+    """A recorded cell (``evaluate(record=True)``) -> (its figures, the record of its first ``envs``
+    envs: ``trajectory`` (T, envs, ...), ``success`` (envs,), ``points`` (envs, 2) each, ``seed``)."""
+    cell = dict(cell)
+    traj, success, points = cell.pop("trajectory"), cell.pop("success"), cell.pop("points")
+    rec = {
+        "trajectory": {k: v[:, :envs] for k, v in traj.items()},
+        "success": success[:envs],
+        "points": {k: v[:envs] for k, v in points.items()},
+        "seed": cell["seed"],
+    }
+    return cell, rec
+
+
+def record_trajectories(
+    controller_dir: Path,
+    params: Params,
+    *,
+    variants: tuple[str, ...] | list[str],
+    corrector_dirs: dict[str, Path] | None = None,
+    progress: Any = None,
+) -> dict[tuple[str, str], dict[str, Any]]:
+    """The records :func:`evaluate_matrix` keeps (each variant x :data:`RECORDED`, the first
+    ``evaluate.record_envs`` envs of the first seed), for models without a recorded matrix (``jump
+    report`` on the release): the same starts, run on just those envs."""
+    ev = params.evaluate
+    out = {}
+    for v in variants:
+        for cond in RECORDED:
+            disturbance, cycles = CONDITIONS[cond]
+            cell = evaluate(
+                controller_dir,
+                params,
+                variant=v,
+                disturbance=disturbance,
+                episodes=ev.record_envs,
+                seed=ev.seeds[0],
+                max_time=ev.max_time,
+                record=True,
+                corrector_dir=(corrector_dirs or {}).get(v),
+                cycles=cycles,
+            )
+            _, out[(v, cond)] = _split_record(cell, ev.record_envs)
+            if progress is not None:
+                progress(v, cond, cell)
+    return out
+
+
+def save_trajectories(path: Path, recorded: dict[tuple[str, str], dict[str, Any]]) -> Path:
+    """Write :func:`evaluate_matrix`'s records to one npz (keys ``variant|condition|field``), whole
+    or not at all."""
+    arrays: dict[str, np.ndarray] = {}
+    for (v, c), rec in recorded.items():
+        arrays[f"{v}|{c}|seed"] = np.asarray(rec["seed"])
+        arrays[f"{v}|{c}|success"] = np.asarray(rec["success"])
+        for group in ("trajectory", "points"):
+            for k, a in rec[group].items():
+                arrays[f"{v}|{c}|{group}|{k}"] = np.asarray(a)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.npz")
+    np.savez_compressed(tmp, **arrays)
+    tmp.replace(path)
+    return path
+
+
+def load_trajectories(path: Path) -> dict[tuple[str, str], dict[str, Any]]:
+    """:func:`save_trajectories`' file back: {(variant, condition): record}."""
+    if not Path(path).exists():
+        raise JumpError(f"no recorded trajectories at {path} (the evaluate stage writes them)")
+    out: dict[tuple[str, str], dict[str, Any]] = {}
+    with np.load(path) as z:
+        for key in z.files:
+            v, c, *field = key.split("|")
+            rec = out.setdefault((v, c), {"trajectory": {}, "points": {}})
+            if len(field) == 2:
+                rec[field[0]][field[1]] = z[key]
+            else:
+                rec[field[0]] = int(z[key]) if field[0] == "seed" else z[key]
+    return out
+
+
 def _mean_cells(cells: list[dict[str, Any]]) -> dict[str, Any]:
     """Average of per-seed cells (same episodes each): numbers and lists/dicts of numbers elementwise."""
     out: dict[str, Any] = {}
@@ -280,17 +366,22 @@ def evaluate_matrix(
     variants: tuple[str, ...] = VARIANTS,
     corrector_dirs: dict[str, Path] | None = None,
     progress: Any = None,
+    recorded: dict[tuple[str, str], dict[str, Any]] | None = None,
 ) -> dict[str, dict[str, dict[str, Any]]]:
     """Every variant x condition (:data:`CONDITIONS`) on each of ``evaluate.seeds`` (``evaluate.episodes``
     envs each, the same starts for every variant): ``{variant: {condition: cell}}``, each cell the
-    per-seed mean of :func:`evaluate`'s figures plus ``success_rate_per_seed``."""
+    per-seed mean of :func:`evaluate`'s figures plus ``success_rate_per_seed``. With ``recorded``
+    (a dict, filled in place), the first seed's cells of :data:`RECORDED` are recorded and their first
+    ``evaluate.record_envs`` envs kept (:func:`save_trajectories` writes them)."""
     ev = params.evaluate
     out: dict[str, dict[str, dict[str, Any]]] = {}
     for v in variants:
         out[v] = {}
         for cond, (disturbance, cycles) in CONDITIONS.items():
-            cells = [
-                evaluate(
+            cells = []
+            for k, s in enumerate(ev.seeds):
+                record = recorded is not None and k == 0 and cond in RECORDED and ev.record_envs > 0
+                cell = evaluate(
                     controller_dir,
                     params,
                     variant=v,
@@ -300,9 +391,11 @@ def evaluate_matrix(
                     max_time=ev.max_time,
                     corrector_dir=(corrector_dirs or {}).get(v),
                     cycles=cycles,
-                )  # fmt: skip
-                for s in ev.seeds
-            ]
+                    record=record,
+                )
+                if record:
+                    cell, recorded[(v, cond)] = _split_record(cell, ev.record_envs)  # type: ignore[index]
+                cells.append(cell)
             out[v][cond] = _mean_cells(cells)
             if progress is not None:
                 progress(v, cond, out[v][cond])

@@ -9,12 +9,11 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from pipeline.config import TRANSITIONS
-from pipeline.evaluation.matrix import VARIANTS
+from pipeline.evaluation.matrix import RECORDED, VARIANTS
 from pipeline.reporting.tables import PAPER, landing_scatter
-from pipeline.task.disturbance import NOMINAL, Disturbance
 
-#: the report's trajectory conditions (the plots' rows): name -> start disturbance
-TRAJ_CONDITIONS = {"nominal": NOMINAL, "disturbed": Disturbance.table2(1.0)}
+#: the trajectory conditions the plots show (the ones the evaluation records)
+TRAJ_CONDITIONS = RECORDED
 COLORS = {"hard": "tab:red", "teacher": "tab:gray", "bc": "tab:orange", "rl": "tab:blue"}
 
 

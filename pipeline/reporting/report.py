@@ -3,9 +3,9 @@ video, opened offline (no scripts, no CDN).
 
 Inputs: the evaluation matrix (``reports/metrics.json``, :func:`pipeline.evaluation.matrix.evaluate_matrix`),
 the disturbance sweep (``reports/sweep.json``, optional), the models' training curves (``curve.csv``
-in each model folder) and the models themselves, which it runs once more on ``report.envs`` envs of
-seed ``report.seed`` (a seed no training and no matrix cell uses) for the trajectory plots and the
-rendering. Outputs, under ``out``:
+in each model folder) and the trajectories the evaluation recorded (``reports/trajectories.npz``:
+the first ``evaluate.record_envs`` envs of the matrix's first seed, nominal and Table 2) for the
+trajectory plots and the rendering. The report simulates nothing. Outputs, under ``out``:
 
 - ``report.md``: the figures beside the paper's, the matrix, posture discontinuity, landing points,
   repeated jumps, the sweep, the plots and the video;
@@ -26,9 +26,8 @@ import numpy as np
 
 from pipeline.config import Params
 from pipeline.errors import JumpError, read_json
-from pipeline.evaluation.matrix import VARIANTS, evaluate, matrix_table
+from pipeline.evaluation.matrix import VARIANTS, load_trajectories, matrix_table
 from pipeline.reporting.plots import (
-    TRAJ_CONDITIONS,
     plot_corrections,
     plot_cycles,
     plot_height,
@@ -69,34 +68,6 @@ def _null_to_nan(obj: Any) -> Any:
     if isinstance(obj, list):
         return [_null_to_nan(v) for v in obj]
     return obj
-
-
-def run_trajectories(
-    controller: Path,
-    correctors: dict[str, Path],
-    params: Params,
-    variants: list[str],
-    progress: Callable[[str], None] = lambda s: None,
-) -> dict[tuple[str, str], dict[str, Any]]:
-    """Each variant x :data:`TRAJ_CONDITIONS` recorded on ``report.envs`` envs of ``report.seed``
-    (the evaluation's own :func:`~pipeline.evaluation.matrix.evaluate` with ``record``)."""
-    rp = params.report
-    out = {}
-    for v in variants:
-        for c, disturbance in TRAJ_CONDITIONS.items():
-            out[(v, c)] = evaluate(
-                controller,
-                params,
-                variant=v,
-                disturbance=disturbance,
-                episodes=rp.envs,
-                seed=rp.seed,
-                max_time=rp.seconds,
-                record=True,
-                corrector_dir=correctors.get(v),
-            )
-            progress(f"trajectories {v}/{c}: {out[(v, c)]['success_rate']:.2f} complete")
-    return out
 
 
 def pick_env(trajs: dict[tuple[str, str], dict[str, Any]], corrected: str) -> tuple[int, str]:
@@ -143,6 +114,7 @@ def build_report(
     correctors: dict[str, Path],
     metrics_path: Path,
     sweep_path: Path | None,
+    trajectories_path: Path,
     out: Path,
     params: Params,
     experts_path: Path | None = None,
@@ -150,7 +122,9 @@ def build_report(
     progress: Callable[[str], None] = lambda s: None,
 ) -> Path:
     """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path.
-    ``experts_path``: the experts' figures on their seed sets (``reports/experts.json``), if any."""
+    ``trajectories_path``: the evaluation's records (:func:`pipeline.evaluation.matrix.save_trajectories`)
+    the plots and the video show. ``experts_path``: the experts' figures on their seed sets
+    (``reports/experts.json``), if any."""
     metrics = _null_to_nan(read_json(metrics_path, "evaluation matrix"))
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
@@ -175,7 +149,12 @@ def build_report(
 
     trained = {v for v, d in correctors.items() if (d / "model.zip").exists()}
     variants = [v for v in VARIANTS if v in metrics and (v in ("hard", "teacher") or v in trained)]
-    trajs = run_trajectories(controller, correctors, params, variants, progress)
+    trajs = {k: r for k, r in load_trajectories(trajectories_path).items() if k[0] in variants}
+    if ("hard", "disturbed") not in trajs:
+        raise JumpError(f"{trajectories_path}: no recorded hard-switching trajectories under Table 2")
+    variants = [v for v in variants if (v, "disturbed") in trajs]  # the ones the evaluation recorded
+    traj_seed = trajs[("hard", "disturbed")]["seed"]
+    traj_envs = len(trajs[("hard", "disturbed")]["success"])
     plot_height(trajs, dt, fig_dir / "height.png")
     plot_trajectories_3d(trajs, fig_dir / "trajectories_3d.png")
     plot_corrections(metrics, "disturbed", fig_dir / "corrections.png")
@@ -193,7 +172,7 @@ def build_report(
         times = ", ".join(f"{t:g}" for t in params.report.render.filmstrip_times)
         render_media(trajs, corrected, env, params, fig_dir)
         media = (
-            f"Env {env} of seed {params.report.seed} under Table 2 ({why}), hard switching (top) and "
+            f"Env {env} of evaluation seed {traj_seed} under Table 2 ({why}), hard switching (top) and "
             f"{corrected} (bottom), at t = {times} s:\n\n"
             f"![filmstrip]({FIGURES}/filmstrip.png)\n\nThe same two jumps side by side, followed by the "
             f"camera: [{FIGURES}/jump.mp4]({FIGURES}/jump.mp4).\n"
@@ -279,7 +258,7 @@ def build_report(
         "",
         f"Training curves (paper Fig. 6): ![training curves]({FIGURES}/training_curves.png)",
         "",
-        f"Top height over time, {params.report.envs} envs of seed {params.report.seed} (Figs. 8-9): "
+        f"Top height over time, the first {traj_envs} envs of evaluation seed {traj_seed} (Figs. 8-9): "
         f"![height]({FIGURES}/height.png)",
         "",
         f"3-D paths of the top, landing and start points (Fig. 7): ![3-D]({FIGURES}/trajectories_3d.png)",
