@@ -329,6 +329,17 @@ def test_landing_bank_holds_the_training_and_the_chain_starts(params):
         assert (nearest.max() < 1e-6) if exact else (nearest > 1e-3).all()
 
 
+def assert_same_bank(made: np.ndarray, released: np.ndarray, *, atol: float) -> None:
+    """A bank made again equals the released one: bit for bit on the machine that made it; on another
+    CPU the float rounding differs in the last digits and a rollout amplifies it a little
+    (docs/experiments.md, 2026-12-18). So: the same hand-overs (count), the typical state within
+    1e-4 and every state within ``atol``. A changed expert, env or guard moves them by far more."""
+    assert made.shape == released.shape
+    row = np.abs(made - released).max(axis=1)  # (n,)
+    assert np.median(row) < 1e-4, np.median(row)
+    assert row.max() < atol, row.max()
+
+
 @pytest.mark.parametrize("phase", ["flight", "landing"])
 def test_released_banks_are_what_the_released_upstream_expert_hands_over(params, phase):
     """Provenance: running the released upstream expert again makes the released bank, bit for bit."""
@@ -337,9 +348,9 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 
     made = make_bank(phase, params, CHAIN[phase])  # flight: from the crouch-trained push-off
     released = load_bank(RELEASE / phase)
-    np.testing.assert_array_equal(made.states, released.states)
+    assert_same_bank(made.states, released.states, atol=1e-3)  # measured: 6.7e-5 across CPUs
     if phase == "landing":
-        np.testing.assert_array_equal(made.chain_states, released.chain_states)
+        assert_same_bank(made.chain_states, released.chain_states, atol=1e-3)
     assert released.meta["source_phase"] == PREVIOUS_PHASE[phase]
 
 
@@ -351,7 +362,7 @@ def test_released_pushoff_bank_is_what_the_released_chain_hands_over(params):
 
     made = make_chain_bank(params, RELEASE / "pushoff_crouch", RELEASE / "flight", RELEASE / "landing")
     released = load_bank(RELEASE / "pushoff")
-    np.testing.assert_array_equal(made.states, released.states)
+    assert_same_bank(made.states, released.states, atol=0.05)  # three experts in a row: 8.5e-3
     assert released.meta["source_phase"] == "landing"
 
 
