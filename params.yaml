@@ -44,9 +44,9 @@ phases:
       end_bonus_angmom_cut: 0.4   # takeoff bonus x (1 - 0.4 min(|L_xy| / 1.5, 1))
       end_bonus_angmom_free: 0.0
       end_bonus_angmom_full: 1.5
-      omega: {v: 2.0, h: 10.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2}  # apex kernel twice as narrow
-    omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2}
-    weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2}
+      omega: {v: 2.0, h: 10.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2, k: 1.0}  # apex kernel twice as narrow
+    omega: {v: 2.0, h: 5.0, p: 0.5, c: 10.0, a: 0.5, w: 0.2, k: 1.0}
+    weights: {v: 0.1, h: 0.5, p: 0.1, c: 0.2, a: 0.1, w: 0.2, k: 0.0}
     init:
       squat: [0.15, 0.6]    # phi of the squat q = (0, 0, phi, 0, 2 phi, phi)
       joint_offset: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # added to the squat pose
@@ -73,8 +73,8 @@ phases:
     calm_spin: 0.0          # L_z is conserved in the air
     success_bonus: 0.0
     heading_frame: false
-    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05}
-    weights: {v: 0.05, h: 0.15, p: 0.35, c: 0.4, a: 0.1, w: 0.1}
+    omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05, k: 1.0}
+    weights: {v: 0.05, h: 0.15, p: 0.35, c: 0.4, a: 0.1, w: 0.1, k: 0.0}
     init:                   # the crouch-trained push-off expert's takeoffs, plus noise
       from_expert: models/experts/pushoff_crouch
       squat: [0.0, 0.0]
@@ -103,8 +103,8 @@ phases:
     calm_spin: 10.0
     success_bonus: 30.0     # settled at the end of the window (extension)
     heading_frame: true       # touchdowns come turned by up to ~1 rad
-    omega: {v: 2.0, h: 5.0, p: 3.0, c: 30.0, a: 0.5, w: 0.05}
-    weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1, w: 0.1}
+    omega: {v: 2.0, h: 5.0, p: 3.0, c: 30.0, a: 0.5, w: 0.05, k: 4.0}
+    weights: {v: 0.3, h: 0.15, p: 0.25, c: 0.2, a: 0.1, w: 0.1, k: 0.2}  # k: settle crouched (0: straight knee)
     settle:
       max_speed: 0.3        # m/s, |base linear velocity| at the end of the window
       max_tilt_deg: 10.0

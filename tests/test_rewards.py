@@ -56,8 +56,9 @@ def test_terms_by_hand(params):
             -om["w"]
             * (0.5**2 + 2.0**2 + 0.3**2 * (1 + cfg.calm_spin) + cfg.calm_joint_vel * (3.0**2 + 1.0**2))
         ),
+        "k": np.exp(-om["k"] * (tg.joint_angles[4] - 0.4) ** 2),
     }
-    assert set(terms) == {"v", "h", "p", "c", "a", "w"}
+    assert set(terms) == {"v", "h", "p", "c", "a", "w", "k"}
     for k, v in hand.items():
         assert terms[k][0] == pytest.approx(v, rel=1e-12), k
     total = total_reward(cfg, terms)[0]

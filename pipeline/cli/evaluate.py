@@ -136,7 +136,8 @@ def report_cmd(
 
     p = load_params(params)
     cdir = correctors or controller / "corrector"
-    dirs = {v: cdir / v for v in ("bc", "rl") if (cdir / v / "model.zip").exists()}
+    found = {v: cdir / v for v in ("bc", "rl") if (cdir / v).exists()}  # curves even if not trained
+    dirs = {v: d for v, d in found.items() if (d / "model.zip").exists()}
     metrics_path = metrics or controller / "corrector" / "eval.json"
     traj = trajectories or metrics_path.parent / "trajectories.npz"
     if trajectories is None and not traj.exists():  # the evaluation records them, on its first seed
@@ -146,7 +147,7 @@ def report_cmd(
         traj = save_trajectories(out / "trajectories.npz", recorded)
     path = build_report(
         controller=controller,
-        correctors={v: cdir / v for v in ("bc", "rl") if (cdir / v).exists()},
+        correctors=found,
         metrics_path=metrics_path,
         sweep_path=sweep or controller / "corrector" / "sweep.json",
         trajectories_path=traj,

@@ -273,6 +273,34 @@ def _split_record(cell: dict[str, Any], envs: int) -> tuple[dict[str, Any], dict
     return cell, rec
 
 
+def _matrix_cell(
+    controller_dir: Path,
+    params: Params,
+    variant: str,
+    condition: str,
+    *,
+    seed: int,
+    episodes: int,
+    corrector_dirs: dict[str, Path] | None,
+    record: bool,
+) -> dict[str, Any]:
+    """One matrix cell: ``variant`` under ``condition`` (:data:`CONDITIONS`) on ``episodes`` envs of
+    ``seed`` (:func:`evaluate`'s figures; with ``record``, its trajectories too)."""
+    disturbance, cycles = CONDITIONS[condition]
+    return evaluate(
+        controller_dir,
+        params,
+        variant=variant,
+        disturbance=disturbance,
+        episodes=episodes,
+        seed=seed,
+        max_time=params.evaluate.max_time,
+        corrector_dir=(corrector_dirs or {}).get(variant),
+        cycles=cycles,
+        record=record,
+    )
+
+
 def record_trajectories(
     controller_dir: Path,
     params: Params,
@@ -288,18 +316,15 @@ def record_trajectories(
     out = {}
     for v in variants:
         for cond in RECORDED:
-            disturbance, cycles = CONDITIONS[cond]
-            cell = evaluate(
+            cell = _matrix_cell(
                 controller_dir,
                 params,
-                variant=v,
-                disturbance=disturbance,
-                episodes=ev.record_envs,
+                v,
+                cond,
                 seed=ev.seeds[0],
-                max_time=ev.max_time,
+                episodes=ev.record_envs,
+                corrector_dirs=corrector_dirs,
                 record=True,
-                corrector_dir=(corrector_dirs or {}).get(v),
-                cycles=cycles,
             )
             _, out[(v, cond)] = _split_record(cell, ev.record_envs)
             if progress is not None:
@@ -377,20 +402,18 @@ def evaluate_matrix(
     out: dict[str, dict[str, dict[str, Any]]] = {}
     for v in variants:
         out[v] = {}
-        for cond, (disturbance, cycles) in CONDITIONS.items():
+        for cond in CONDITIONS:
             cells = []
             for k, s in enumerate(ev.seeds):
                 record = recorded is not None and k == 0 and cond in RECORDED and ev.record_envs > 0
-                cell = evaluate(
+                cell = _matrix_cell(
                     controller_dir,
                     params,
-                    variant=v,
-                    disturbance=disturbance,
-                    episodes=ev.episodes,
+                    v,
+                    cond,
                     seed=s,
-                    max_time=ev.max_time,
-                    corrector_dir=(corrector_dirs or {}).get(v),
-                    cycles=cycles,
+                    episodes=ev.episodes,
+                    corrector_dirs=corrector_dirs,
                     record=record,
                 )
                 if record:

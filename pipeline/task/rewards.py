@@ -26,6 +26,11 @@ R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kerne
   barely sees a spin, yet L_z ~ 0.2 kg m^2/s at takeoff turns the torso at ~1 rad/s once the
   joints stop swinging in the air; without ``k_z`` the robot touched down turned by up to 1.5 rad
   with its drift sideways to the foot, and most landing falls were roll falls.
+* ``r_k = exp(-w_k (theta_d,knee - q5)^2)`` -- extension, the knee alone against its posture target.
+  The landing pays it (weight 0.2, w_k 4) so that it settles crouched, ready for the next push-off:
+  r_p's six-joint sum is too far off to pull the knee off its straight limit, and the landing
+  otherwise settled at q5 ~ -0.08, from where the next push-off reached ~2.0 m (issue 20). Weight 0
+  elsewhere.
 """
 
 from __future__ import annotations
@@ -143,6 +148,13 @@ def calm_error(cfg: PhaseConfig, x: RewardInputs) -> np.ndarray:
         + cfg.calm_joint_vel * np.einsum("ij,ij->i", jv, jv)
         + cfg.calm_spin * am[:, 2] ** 2
     )
+
+
+@term("k")
+def knee_error(cfg: PhaseConfig, x: RewardInputs) -> np.ndarray:
+    """r_k: the knee (q5) alone against its posture target (extension, issue 20 probe): a wide kernel
+    that pays a bent knee at every step, where r_p's six-joint sum is too far off to pull."""
+    return (cfg.targets.joint_angles[S.KNEE - S.JOINT_POS.start] - x.state[:, S.KNEE]) ** 2
 
 
 def term_names() -> tuple[str, ...]:
