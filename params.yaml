@@ -164,7 +164,7 @@ train:
   # `every` updates the deterministic policy of each phase listed runs `episodes` episodes from seed
   # `seed` (flight, landing: the chain's hand-overs); the expert written is the best. [] = the last.
   select:
-    phases: []
+    phases: [flight, landing]  # issue 20: the landing curve peaks near 8M of 12M steps
     every: 20
     episodes: 100
     seed: 4000
