@@ -237,3 +237,21 @@ def test_a_nan_action_is_refused(tmp_path):
     ctl = ComposedController(experts, load_params(ROOT / "params.yaml"), num_envs=3, seed=0)
     with pytest.raises(JumpError, match="an expert gave a NaN or infinite action"):
         ctl.step()
+
+
+def test_a_curve_from_before_a_new_reward_term_fine_tunes(tmp_path):
+    """An expert trained before a reward term existed (the release, with ``train.warm_start``) has no
+    column for it; fine-tuned now, its old rows come back without it and are written back empty."""
+    from pipeline.experts.train import curve_fields
+    from pipeline.io.artifacts import read_curve, write_curve
+
+    old = read_curve(RELEASE / "landing" / "curve.csv")
+    assert old and "reward/k" not in old[0]
+    new = {**old[-1], "update": old[-1]["update"] + 1, "reward/k": 0.5}
+    path = tmp_path / "curve.csv"
+    write_curve(path, [*old, new], curve_fields())
+    back = read_curve(path)
+    assert "reward/k" not in back[0] and back[-1]["reward/k"] == 0.5
+    assert back[0]["reward/h"] == pytest.approx(old[0]["reward/h"], rel=1e-5)
+    write_curve(path, back, curve_fields())  # and round again, as a resumed run does
+    assert read_curve(path) == back

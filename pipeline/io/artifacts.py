@@ -106,6 +106,9 @@ def write_curve(path: Path, rows: list[dict[str, Any]], fields: tuple[str, ...])
 
 
 def read_curve(path: Path) -> list[dict[str, Any]]:
+    """:func:`write_curve`'s rows back (``[]`` when there is no file). An empty cell is a column the
+    run that wrote the row did not log (a reward term added since, in the rows of an expert trained
+    before it and fine-tuned now): it is left out of that row, and written back empty."""
     if not path.exists():
         return []
     with path.open() as f:
@@ -113,6 +116,7 @@ def read_curve(path: Path) -> list[dict[str, Any]]:
             {
                 k: float(v) if k not in ("update", "timesteps", "episodes", "blowups") else int(float(v))
                 for k, v in r.items()
+                if v != ""
             }
             for r in csv.DictReader(f)
         ]
