@@ -32,7 +32,8 @@ phases:
     calm_joint_vel: 0.0005  # k_dq of r_w (extension)
     calm_spin: 50.0         # k_z of r_w: vertical angular momentum^2 (extension; no spinning takeoff)
     success_bonus: 0.0      # extra step rewards paid at a successful end (extension)
-    heading_frame: false      # expert input: velocities in the heading frame, yaw removed (extension)
+    heading_frame: true       # expert input: velocities in the heading frame, yaw removed (extension;
+                              # false: the second jump turns ~100 deg and five jumps fall to 0.05)
     # takeoff bonus x (1 - cut clip((|L_xy| - free) / (full - free), 0, 1)) (extension). Off while
     # training from scratch (any cut spreads the apex, README); on in the fine-tune below
     end_bonus_angmom_cut: 0.0
@@ -72,7 +73,7 @@ phases:
     calm_joint_vel: 0.002
     calm_spin: 0.0          # L_z is conserved in the air
     success_bonus: 0.0
-    heading_frame: false
+    heading_frame: true
     omega: {v: 2.0, h: 3.0, p: 1.0, c: 10.0, a: 0.5, w: 0.05, k: 1.0}
     weights: {v: 0.05, h: 0.15, p: 0.35, c: 0.4, a: 0.1, w: 0.1, k: 0.0}
     init:                   # the crouch-trained push-off expert's takeoffs, plus noise
@@ -235,6 +236,7 @@ corrector:
     robot_encoder: [64, 64]        # on o_robot = [a_select, s_t] (28) (+ 5 extra inputs)
     action_model: [128, 128]       # on the concatenated features -> a_trans (6)
     extra_inputs: true    # extension: + time since the switch / window length, transition one-hot
+    heading_frame: true   # extension: s_switch and s_t in their heading frames (as the experts see them)
     max_correction: 0.5   # a_trans = 0.5 x clip(output, -1, 1), in units of the torque limits
     log_std_init: -1.6    # exploration of PPO fine-tuning, in output units
   bc:
@@ -256,7 +258,7 @@ corrector:
     end_bonus: true       # at success, the step reward for each step left to max_steps (extension)
     touchdown_bonus: 20.0 # at the first touchdown: x exp(-omega |CoM - foot|_xy^2) (extension)
     touchdown_omega: 100.0  # 1/m^2: 0.08 m off -> 0.5 (landings that far off settle half the time)
-    cycles: 1             # jump cycles per episode (max_steps each); 2+: it cannot trade the next jump
+    cycles: 2             # jump cycles per episode (max_steps each); 2+: it cannot trade the next jump
     # keep BC's skill when PPO starts: critic-only updates first (actor frozen), then the learning
     # rate ramps from lr_ramp_start x over lr_ramp_updates updates (0, 0: off; extension)
     critic_warmup_updates: 0

@@ -15,7 +15,7 @@ from pipeline.control.composed import ComposedController
 from pipeline.corrector.obs import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
 from pipeline.experts.policy import load_experts
 from pipeline.task.disturbance import Disturbance
-from tests.conftest import RELEASE, ROOT, kill_after_checkpoint
+from tests.conftest import RELEASE, ROOT, kill_after_checkpoint, turned
 
 pytestmark = pytest.mark.integration
 
@@ -78,6 +78,21 @@ def test_inputs_are_the_papers_28_plus_28_and_the_extras():
     assert (out[1, :28] == 0).all() and (out[1, 56:] == 0).all() and (out[1, 28:56] != 0).all()
 
 
+def test_heading_frame_inputs_are_the_same_at_any_heading():
+    """``corrector.net.heading_frame``: a chain turned about the vertical gives the corrector the
+    same inputs (so the same correction); in the world frame it does not."""
+    rng = np.random.default_rng(3)
+    a_diff, s_sw, a_sel, s = (rng.normal(size=(5, n)) for n in (6, 22, 6, 22))
+    t, k, K = np.array([0, 1, 2, 1, 0]), np.array([0, 10, 50, 49, 3]), np.array([20, 50, 100, 50, 20])
+
+    def obs(sw, st, hf):
+        return corrector_obs(a_diff, sw, a_sel, st, t, k, K, extra_inputs=True, heading_frame=hf)
+
+    turned_sw, turned_s = turned(s_sw, 1.3), turned(s, -2.0)
+    np.testing.assert_allclose(obs(s_sw, s, True), obs(turned_sw, turned_s, True), atol=1e-5)
+    assert not np.allclose(obs(s_sw, s, False), obs(turned_sw, turned_s, False), atol=1e-3)
+
+
 def test_teacher_is_a_short_ramp_after_each_switch(params):
     ctl = ComposedController(load_experts(RELEASE), params, num_envs=3, seed=0)
     ctl.win_step[:] = [[0, 1, -1], [2, -1, 5], [-1, 0, 99]]
@@ -123,6 +138,18 @@ def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
     fe = model.policy.features_extractor
     assert isinstance(fe, TransitionFeatures) and model.observation_space.shape == (61,)
     assert not np.allclose(fe.obs_std.numpy(), 1.0)  # the input normalisation travels with the weights
+    assert meta["heading_frame"] is True  # corrector.net.heading_frame: load_corrector reads it back
+
+
+def test_rl_refuses_a_bc_corrector_of_the_other_frame(bc_dir, tmp_path):
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["net"]["heading_frame"] = False
+    p = tmp_path / "params.yaml"
+    p.write_text(yaml.safe_dump(raw, sort_keys=False))
+    r = jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out",
+             str(tmp_path / "rl"), "--profile", "smoke", "--params", str(p), check=False)  # fmt: skip
+    assert r.returncode == 2 and "heading_frame" in r.stderr and "retrain BC" in r.stderr
+    assert not (tmp_path / "rl").exists()
 
 
 def test_rl_smoke_profile_runs_end_to_end(bc_dir, tmp_path):

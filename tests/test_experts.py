@@ -67,7 +67,25 @@ def test_eval_expert_command(smoke_expert, tmp_path, params_file):
     res = json.loads(out.read_text())
     assert res["episodes"] == 12 and 0.0 <= res["success_rate"] <= 1.0
     for k in ("max_abs_roll_deg", "max_abs_pitch_deg", "touchdown_rate"):
-        assert k in res
+        assert k in res and k in res["chain"]  # chain: the push-off's takeoffs without the flight's noise
+
+
+def test_the_flights_chain_figures_are_its_takeoffs_without_its_own_noise(smoke_expert):
+    """With the flight's start noise set to 0, its training starts are the chain's takeoffs: the
+    two sets of figures agree; with the noise they are different episodes."""
+    import dataclasses
+
+    from pipeline.config import load_params
+    from pipeline.experts.evaluate import evaluate_expert
+
+    p = load_params(ROOT / "params.yaml")
+    noisy = evaluate_expert("flight", smoke_expert, p, episodes=12, seed=5)
+    assert noisy["chain"]["max_abs_roll_deg_mean"] != noisy["max_abs_roll_deg_mean"]
+    cfg = p.phase("flight")
+    quiet = dataclasses.replace(p, phases=dataclasses.replace(p.phases, flight=dataclasses.replace(
+        cfg, init=cfg.init.without_noise())))  # fmt: skip
+    r = evaluate_expert("flight", smoke_expert, quiet, episodes=12, seed=5)
+    assert r["chain"] == {k: v for k, v in r.items() if k in r["chain"]}
 
 
 def test_eval_bad_input(tmp_path):
@@ -273,6 +291,8 @@ def test_select_keeps_the_best_validation_policy(tmp_path):
     scores = [s for _, s in chosen["validation"]]
     assert len(scores) == 4 + 1  # every update, and the last policy
     assert chosen["validation_success"] == max(scores)
+    latest_best = max(t for t, s in chosen["validation"] if s == max(scores))
+    assert chosen["timesteps"] == latest_best  # a tie keeps the later policy
     again = phase_figures("pushoff", load_expert(tmp_path / "pushoff"), p, 12, 4000, None)
     assert again["success_rate"] == chosen["validation_success"]
 

@@ -312,6 +312,9 @@ class CorrectorNetConfig:
     extra_inputs: bool
     max_correction: float
     log_std_init: float
+    #: extension: s_switch and s_t enter through :func:`pipeline.robot.state.heading_frame` (each in
+    #: its own heading), so the corrector acts the same at any heading, as the experts do
+    heading_frame: bool = False
 
 
 @dataclass(frozen=True)

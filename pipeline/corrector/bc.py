@@ -51,6 +51,7 @@ def corrector_meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[
         "seed": seed,
         "max_correction": net.max_correction,
         "extra_inputs": net.extra_inputs,
+        "heading_frame": net.heading_frame,
         "transition_encoder": list(net.transition_encoder),
         "robot_encoder": list(net.robot_encoder),
         "action_model": list(net.action_model),
@@ -95,6 +96,7 @@ def load_frames(roots: list[Path], params: Params) -> dict[str, dict[str, np.nda
             np.rint(col(K.TIME_SINCE_SWITCH).reshape(n) / dt),
             steps[tid],
             extra_inputs=net.extra_inputs,
+            heading_frame=net.heading_frame,
         )
         y = np.clip(col(K.TEACHER) / net.max_correction, -1.0, 1.0).astype(np.float32)
         out[root.name] = {"x": x, "y": y, "episode": np.asarray(ds["episode_index"]).reshape(n)}

@@ -90,6 +90,7 @@ class CorrectorEnv(SingleObjectVecEnv):
             np.maximum(self.ctl.win_step[ar, t], 0),
             self.ctl.window_steps[t],
             extra_inputs=self.net.extra_inputs,
+            heading_frame=self.net.heading_frame,
             in_window=o.active >= 0,
         )
         return rows

@@ -111,9 +111,10 @@ class NetworkCorrector:
         self.meta = meta
         self.max_correction = float(meta["max_correction"])
         self.extra_inputs = bool(meta["extra_inputs"])
+        self.heading_frame = bool(meta.get("heading_frame", False))  # correctors before it: world frame
 
     def __call__(self, inp: CorrectorInput) -> np.ndarray:
-        x = torch.as_tensor(obs_from_input(inp, self.extra_inputs))
+        x = torch.as_tensor(obs_from_input(inp, self.extra_inputs, heading_frame=self.heading_frame))
         with torch.no_grad():
             u = action_mean(self.model.policy, x).numpy()
         return self.max_correction * np.clip(u, -1.0, 1.0)

@@ -39,12 +39,17 @@ def corrector_obs(
     window_steps: np.ndarray,
     *,
     extra_inputs: bool,
+    heading_frame: bool = False,
     in_window: np.ndarray | None = None,
 ) -> np.ndarray:
     """The corrector's input rows, (m, 56) or (m, 61) float32 (layout in the module docstring).
-    ``in_window`` (m,) bool, default all True: rows outside a window have a_diff, s_switch and the
-    extras zeroed (the RL env's steps between windows, where the correction is not applied)."""
+    ``heading_frame``: s_switch and s_t each through :func:`pipeline.robot.state.heading_frame`
+    (``corrector.net.heading_frame``). ``in_window`` (m,) bool, default all True: rows outside a
+    window have a_diff, s_switch and the extras zeroed (the RL env's steps between windows, where
+    the correction is not applied)."""
     m = len(state)
+    if heading_frame:
+        s_switch, state = S.heading_frame(s_switch), S.heading_frame(state)
     cols = [a_diff, s_switch, a_select, state]
     if extra_inputs:
         ext = np.zeros((m, EXTRA_DIM))
@@ -61,7 +66,7 @@ def corrector_obs(
     return x.astype(np.float32)
 
 
-def obs_from_input(inp: CorrectorInput, extra_inputs: bool) -> np.ndarray:
+def obs_from_input(inp: CorrectorInput, extra_inputs: bool, *, heading_frame: bool = False) -> np.ndarray:
     return corrector_obs(
         inp.a_diff,
         inp.s_switch,
@@ -71,4 +76,5 @@ def obs_from_input(inp: CorrectorInput, extra_inputs: bool) -> np.ndarray:
         inp.win_step,
         inp.window_steps,
         extra_inputs=extra_inputs,
+        heading_frame=heading_frame,
     )

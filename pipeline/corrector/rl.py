@@ -99,6 +99,12 @@ def train_rl(
     bc_dir, out_dir = Path(bc_dir), Path(out_dir)
     if not (bc_dir / "model.zip").exists():
         raise JumpError(f"no BC corrector at {bc_dir} (run `jump train-corrector bc` first)")
+    bc_meta = json.loads((bc_dir / "meta.json").read_text())
+    if bool(bc_meta.get("heading_frame", False)) != params.corrector.net.heading_frame:
+        raise JumpError(
+            f"{bc_dir}: BC corrector trained with heading_frame {bc_meta.get('heading_frame', False)}, "
+            f"corrector.net.heading_frame is {params.corrector.net.heading_frame}: retrain BC"
+        )
     configure_torch()
     rl = params.corrector.rl
     env = CorrectorEnv(
@@ -112,7 +118,6 @@ def train_rl(
     if rl.ppo.norm_reward:
         venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=rl.ppo.gamma)
     ckpt = out_dir / "checkpoint"
-    bc_meta = json.loads((bc_dir / "meta.json").read_text())
     meta = corrector_meta(params, "rl", rl.seed, init_from=str(bc_dir), bc_val_loss=bc_meta.get("val_loss"),
                  disturb_scale=list(rl.disturb_scale), imitation_weight=rl.imitation_weight,
                  success_bonus=rl.success_bonus, total_timesteps=total_timesteps)  # fmt: skip

@@ -17,7 +17,7 @@ from pipeline.io.artifacts import read_wall_s
 FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
 BARS = {
     "pushoff": "takeoff upright (<10 deg) in >= 95 %, ballistic apex of the top within +-5 % of 2.5 m",
-    "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first",
+    "flight": ">= 95 % keep |roll|, |pitch| < 5 deg and touch down foot first, from the chain's takeoffs",
     "landing": (
         ">= 95 % settle (no fall, |v| < 0.3 m/s, tilt < 10 deg) at the end of the 1 s window, from the"
         " chain's touchdowns"
@@ -51,7 +51,8 @@ KEYS = {
 
 def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
     """The experts issue's bar for ``phase`` on an eval-expert result (landing: on its ``chain``
-    figures, the touchdowns the composed chain hands over, when the result has them)."""
+    figures, the touchdowns the composed chain hands over; flight: the push-off's takeoffs without
+    the flight's own start noise; each when the result has them)."""
     if phase == "pushoff":
         target = params.phase("pushoff").targets.top_height
         ok = r["success_rate"] >= SUCCESS_BAR
@@ -116,7 +117,9 @@ def release_experts(
             ok = "meets the bar" if meets_bar(phase, r, params) else "**does not meet the bar**"
             figures = ", ".join(f"{k} {r[k]:.4g}" for k in KEYS[phase])
             if "chain" in r:
-                where = "the 3 -> 1 hand-overs" if phase == "pushoff" else "the chain's touchdowns"
+                where = {"pushoff": "the 3 -> 1 hand-overs", "flight": "the chain's takeoffs"}.get(
+                    phase, "the chain's touchdowns"
+                )
                 chain = ", ".join(f"{k} {r['chain'][k]:.4g}" for k in KEYS[phase])
                 figures = f"from {where}: {chain}; from the training starts: {figures}"
             lines.append(f"- **{phase}**, seed {r['seed']} ({ok}: {BARS[phase]}): {figures}")

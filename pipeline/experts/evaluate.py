@@ -29,6 +29,11 @@ experts issue's landing bar ("from the touchdown distribution") is judged on ``c
 sets come from the bank file beside the expert (``start_bank.npz``, :mod:`pipeline.experts.banks`), so
 judging an expert needs no upstream policy.
 
+Flight, twice: the top-level figures on its training starts (the push-off's takeoffs plus the
+flight's own start noise) and ``chain``, on the same takeoffs as the composed chain hands them over
+(no flight noise; the flight the landing's ``chain`` bank is made with). Its bar is judged on
+``chain``: what the training noise adds is the flight's curriculum, not a start the chain meets.
+
 Push-off, twice when its folder has a bank (the repeat leg's, ``repeat``): the top-level figures on
 its crouches, and ``chain`` on the chain's 3 -> 1 hand-overs alone (where the cycle's later jumps
 start), both plus the push-off's own start noise.
@@ -77,6 +82,11 @@ def evaluate_expert(
     out.update(phase_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
     if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
         out["chain"] = phase_figures(phase, expert, params, episodes, seed, bank.chain_states)
+    if phase == "flight" and bank is not None:  # the chain's takeoffs, as the chain hands them over
+        cfg = params.phase("flight")
+        exact = dataclasses.replace(cfg, init=cfg.init.without_noise())
+        chain_params = dataclasses.replace(params, phases=dataclasses.replace(params.phases, flight=exact))
+        out["chain"] = phase_figures(phase, expert, chain_params, episodes, seed, bank.states)
     if phase == "pushoff" and bank_path(model).exists():  # the repeat leg's 3 -> 1 hand-overs
         only_bank = dataclasses.replace(params, repeat=RepeatConfig(1.0, 0, 0))  # every start a hand-over
         out["chain"] = phase_figures(phase, expert, only_bank, episodes, seed, load_bank(model).states)

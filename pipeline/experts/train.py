@@ -107,8 +107,10 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
 class BestOnValidation(BaseCallback):
     """Every ``every`` PPO updates (at the end of a rollout, before the update), run the current
     deterministic policy on ``episodes`` validation episodes of ``phase`` (seed ``seed``, from
-    ``bank``) and keep a copy of the policy and its observation statistics when its success is the
-    best so far (``params.train.select``). Draws nothing from the training generators."""
+    ``bank``) and keep a copy of the policy and its observation statistics when its success is at
+    least the best so far (``params.train.select``; a tie keeps the later, longer-trained policy: a
+    saturated validation would otherwise keep the first policy to reach it). Draws nothing from the
+    training generators."""
 
     def __init__(
         self, phase: str, params: Params, cfg: Any, bank: np.ndarray | None, heading_frame: bool
@@ -142,7 +144,7 @@ class BestOnValidation(BaseCallback):
         r = phase_figures(self.phase, expert, self.params, self.cfg.episodes, self.cfg.seed, self.bank)
         score = float(r["success_rate"])
         self.history.append([int(self.num_timesteps), round(score, 4)])
-        if self.best is None or score > self.best["score"]:
+        if self.best is None or score >= self.best["score"]:  # ties: the later (longer-trained) policy
             self.best = {
                 "score": score,
                 "timesteps": int(self.num_timesteps),

@@ -167,9 +167,16 @@ def experts_table(experts: dict[str, Any]) -> str:
             "pushoff",
             lambda r: pushoff(r["chain"]),
         )
-    row("flight", BARS["flight"], "flight", lambda r: f"{r['success_rate']:.2f}")
-    row("landing", BARS["landing"], "landing", lambda r: f"{r.get('chain', r)['success_rate']:.2f}")
+    row("flight", BARS["flight"], "flight", chained)
+    row("landing", BARS["landing"], "landing", chained)
     return "\n".join(lines)
+
+
+def chained(r: dict[str, Any]) -> str:
+    """An expert's success from the chain's hand-overs (its bar), and from its training starts."""
+    if "chain" not in r:
+        return f"{r['success_rate']:.2f}"
+    return f"{r['chain']['success_rate']:.2f} (training starts {r['success_rate']:.2f})"
 
 
 def landing_scatter(c: dict[str, Any]) -> float:
