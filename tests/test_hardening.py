@@ -255,3 +255,24 @@ def test_a_curve_from_before_a_new_reward_term_fine_tunes(tmp_path):
     assert back[0]["reward/h"] == pytest.approx(old[0]["reward/h"], rel=1e-5)
     write_curve(path, back, curve_fields())  # and round again, as a resumed run does
     assert read_curve(path) == back
+
+
+def test_release_corrector_carries_the_matrix_of_the_same_models(tmp_path):
+    """``jump release-corrector`` puts the evaluate and sweep stages' JSON beside the correctors, and
+    the card's evaluation section is written from it; without the matrix it stops before writing."""
+    src = RELEASE / "corrector"
+    metrics = json.loads((src / "eval.json").read_text())
+    metrics["hard"]["nominal"]["success_rate"] = 0.123  # a matrix the card can only have read from here
+    m = tmp_path / "metrics.json"
+    m.write_text(json.dumps(metrics))
+    dst = tmp_path / "release"
+    r = invoke("release-corrector", "--src", src, "--dst", dst, "--metrics", m, "--sweep", src / "sweep.json")
+    assert r.exit_code == 0, r.output
+    assert json.loads((dst / "eval.json").read_text()) == metrics
+    assert (dst / "sweep.json").read_bytes() == (src / "sweep.json").read_bytes()
+    assert (dst / "rl" / "model.zip").exists() and "0.123" in (dst / "MODEL_CARD.md").read_text()
+    r = invoke(
+        "release-corrector", "--src", src, "--dst", tmp_path / "b", "--metrics", tmp_path / "none.json"
+    )
+    assert_one_line_error(r, "none.json not found")
+    assert not (tmp_path / "b").exists()

@@ -121,12 +121,26 @@ def rl_cmd(
 def release_corrector_cmd(
     src: Path = typer.Option(Path("models/corrector"), help="Trained correctors (bc/, rl/)."),
     dst: Path = typer.Option(Path("models/release/corrector"), help="Release folder (tracked in git)."),
+    metrics: Path = typer.Option(
+        Path("reports/metrics.json"),
+        help="The matrix of these models (the evaluate stage's) -> DST/eval.json.",
+    ),
+    sweep: Path = typer.Option(Path("reports/sweep.json"), help="Their disturbance sweep -> DST/sweep.json."),
 ) -> None:
-    """Copy the trained correctors (bc, rl) into the release folder with a model card."""
-    from pipeline.evaluation.release import release_corrector
+    """Copy the trained correctors (bc, rl) into the release folder with a model card, and the
+    evaluation of the same models (the evaluate and sweep stages' JSON) beside them."""
+    import shutil
 
+    from pipeline.evaluation.release import release_corrector, write_corrector_evaluation
+
+    for f in (metrics, sweep):
+        if not f.exists():
+            raise JumpError(f"{f} not found: run `dvc repro evaluate sweep` on these models first")
     release_corrector(src, dst)
-    console.print(f"wrote {dst}/MODEL_CARD.md")
+    shutil.copy(metrics, dst / "eval.json")
+    shutil.copy(sweep, dst / "sweep.json")
+    write_corrector_evaluation(dst)
+    console.print(f"wrote {dst}/MODEL_CARD.md, {dst}/eval.json, {dst}/sweep.json")
 
 
 @app.command("search-teacher")
