@@ -105,11 +105,15 @@ def test_eval_expert_refuses_an_expert_of_another_phase():
 def test_loader_applies_saved_normalisation(smoke_expert):
     import pickle
 
+    from pipeline.robot import state as S
+
     ex = load_expert(smoke_expert)
     with open(smoke_expert / "vecnormalize.pkl", "rb") as f:
         vn = pickle.load(f)
     states = np.random.default_rng(0).normal(size=(7, 22)).astype(np.float32)
-    expected, _ = ex.model.predict(vn.normalize_obs(states), deterministic=True)
+    assert ex.heading_frame  # phases.flight.heading_frame: the meta carries it to the loader
+    seen = S.heading_frame(states).astype(np.float32)
+    expected, _ = ex.model.predict(vn.normalize_obs(seen), deterministic=True)
     np.testing.assert_allclose(ex.act(states), np.clip(expected, -1, 1), atol=1e-6)
     assert ex.act(states).shape == (7, 6)
 

@@ -94,7 +94,9 @@ def test_experts_table_has_one_column_per_seed_set():
     flight = next(r for r in rows if r.startswith("| flight"))
     assert flight.endswith("| 0.50 | 0.60 | 0.70 |")
     landing = next(r for r in rows if r.startswith("| landing"))
-    assert landing.endswith("| 0.11 | 0.11 | 0.11 |")  # judged on the chain's touchdowns
+    assert landing.endswith(  # judged on the chain's touchdowns, and its training starts beside
+        "| 0.11 (training starts 0.50) | 0.11 (training starts 0.60) | 0.11 (training starts 0.70) |"
+    )
 
 
 def test_report_refuses_a_missing_matrix(tmp_path):
