@@ -169,6 +169,16 @@ train:
     every: 20
     episodes: 100
     seed: 4000
+  # race the training seeds (issue 20, deliverable 4; pipeline.experts.train._race): each phase
+  # listed trains `seeds` seeds (seed, seed + stride, ...) for timesteps_<profile> steps; the one with
+  # the best validation success (train.select) goes on to the budget. The landing drew a run that
+  # never learned the crouch on 1 seed in 4 (docs/experiments.md 2026-12-18); it shows by 1-2M steps.
+  race:
+    phases: [landing]
+    seeds: 3
+    stride: 1000
+    timesteps_smoke: 6400
+    timesteps_full: 2000000
   warm_start: null          # or a folder with pushoff/ flight/ landing/ (models/release): go on from those
   timesteps:
     smoke: {pushoff: 12800, flight: 12800, landing: 12800}

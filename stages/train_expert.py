@@ -57,6 +57,9 @@ def main(phase: str, name: str | None = None, params_path: str = "params.yaml") 
         progress=progress_printer(name),
     )
     copy_curve(out, name)
+    if "race" in meta:
+        runs = ", ".join(f"seed {r['seed']} {r['validation_success']:.2f}" for r in meta["race"]["runs"])
+        print(f"{name}: race at {meta['race']['timesteps']:,} steps (validation success): {runs}")
     print(f"{name}: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s")
 
 

@@ -237,6 +237,30 @@ class SelectConfig:
 
 
 @dataclass(frozen=True)
+class RaceConfig:
+    """Race the training seeds (issue 20, deliverable 4): a phase in ``phases`` is trained with
+    ``seeds`` training seeds (``seed``, ``seed + stride``, ``seed + 2 * stride``, ...) for
+    ``timesteps_<profile>`` steps each, every run keeping its best policy on the validation starts
+    (:class:`SelectConfig`, which must list the phase); only the run with the highest validation
+    success goes on to the phase's budget (env seed ``its seed + 3``). The RL Zoo's "several runs
+    judged on a validation set", at the price of ``seeds - 1`` short runs."""
+
+    phases: tuple[str, ...] = ()
+    seeds: int = 3
+    stride: int = 1000
+    timesteps_smoke: int = 6400
+    timesteps_full: int = 2_000_000
+
+    def __post_init__(self) -> None:
+        if self.seeds < 1:
+            raise ConfigError(f"params.yaml: 'train.race.seeds' must be >= 1, got {self.seeds}")
+        if self.stride < 1:
+            raise ConfigError(f"params.yaml: 'train.race.stride' must be >= 1, got {self.stride}")
+        if min(self.timesteps_smoke, self.timesteps_full) <= 0:
+            raise ConfigError("params.yaml: 'train.race.timesteps_*' must be > 0")
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     ppo: PPOConfig
     checkpoint_every: int
@@ -245,6 +269,18 @@ class TrainConfig:
     # from that one's weights for its budget (+ fine-tune) instead of starting from scratch
     warm_start: str | None = None
     select: SelectConfig | None = None
+    race: RaceConfig | None = None
+
+    def __post_init__(self) -> None:
+        if self.race is None:
+            return
+        scored = self.select.phases if self.select is not None else ()
+        unscored = [ph for ph in self.race.phases if ph not in scored]
+        if unscored:
+            raise ConfigError(
+                f"params.yaml: 'train.race.phases' lists {unscored[0]!r}, which 'train.select.phases' "
+                "does not: a race is judged on the validation starts"
+            )
 
 
 @dataclass(frozen=True)

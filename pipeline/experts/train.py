@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shutil
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -98,6 +99,9 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
     sel = params.train.select
     if sel is not None and phase in sel.phases:  # only when on: the expert is another one
         spec["select"] = asdict(sel)
+    race = params.train.race
+    if race is not None and phase in race.phases:  # only when on: unraced experts keep their hashes
+        spec["race"] = asdict(race)
     if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
         spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
     blob = json.dumps(spec, sort_keys=True, default=str)
@@ -315,6 +319,11 @@ def train_expert(
         bank = made.states
         val = made.chain_states if made.chain_states is not None else made.states
     args = (resume, num_envs, progress, bank)
+    race = params.train.race
+    if race is not None and phase in race.phases:
+        if params.train.warm_start or (finetune_timesteps and params.phase(phase).finetune is not None):
+            raise JumpError(f"train.race: {phase} has a fine-tune or a warm start; race a one-leg phase")
+        return _race(phase, params, Path(out_dir), total_timesteps, seed, args, val)
     if params.train.warm_start:  # one leg from the given expert, with the fine-tune settings if any
         src = Path(params.train.warm_start) / phase
         if not (src / "model.zip").is_file():
@@ -332,6 +341,52 @@ def train_expert(
     total = total_timesteps + finetune_timesteps
     leg = params.finetune_leg(phase)
     return _train_leg(phase, leg, out_dir, total, seed + 1, *args, base_dir, val_bank=val)
+
+
+def race_seeds(params: Params, seed: int) -> list[int]:
+    """The training seeds a race of ``params.train.race`` runs for training seed ``seed``."""
+    race = params.train.race
+    return [seed] if race is None else [seed + k * race.stride for k in range(race.seeds)]
+
+
+def _race(
+    phase: str,
+    params: Params,
+    out_dir: Path,
+    total_timesteps: int,
+    seed: int,
+    args: tuple[Any, ...],
+    val_bank: np.ndarray | None,
+) -> dict[str, Any]:
+    """``params.train.race``: one short run per seed of :func:`race_seeds` into
+    ``out_dir/race/seed_<s>`` (kept, like a fine-tune's ``base/``; a complete one is not rerun on
+    resume), each keeping its best policy on the validation starts; the run with the highest
+    validation success (a tie: the first seed) goes on to ``total_timesteps`` into ``out_dir``, with
+    env seed ``its seed + 3`` (a stream no other leg draws). The meta's ``race`` lists each run."""
+    race = params.train.race
+    resume, num_envs, progress, bank = args
+    steps = min(params.profile_value(race.timesteps_smoke, race.timesteps_full), total_timesteps)
+    runs: list[dict[str, Any]] = []
+    for s in race_seeds(params, seed):
+        d = out_dir / "race" / f"seed_{s}"
+        if resume and _complete(d, params, phase, steps):
+            m = json.loads((d / "meta.json").read_text())
+        else:
+            if stale_checkpoint(d, params, phase):
+                shutil.rmtree(d / "checkpoint")
+            leg = (phase, params, d, steps, s, resume, num_envs, progress, bank, None)
+            m = _train_leg(*leg, val_bank=val_bank)
+        sel = m.get("selected") or {}
+        score = sel.get("validation_success")
+        if score is None:
+            raise JumpError(f"train.race: the {phase} run of seed {s} was never scored on validation")
+        runs.append({"seed": s, "validation_success": score, "at_timesteps": sel.get("timesteps")})
+    win = max(range(len(runs)), key=lambda i: (runs[i]["validation_success"], -i))
+    s_win = runs[win]["seed"]
+    record = {"seeds": [r["seed"] for r in runs], "runs": runs, "timesteps": steps, "winner": s_win}
+    args = (resume, num_envs, progress, bank, out_dir / "race" / f"seed_{s_win}")
+    leg = (phase, params, out_dir, total_timesteps, s_win + 3, *args)
+    return _train_leg(*leg, val_bank=val_bank, extra_meta={"race": record})
 
 
 def train_pushoff_repeat(
@@ -381,10 +436,12 @@ def _train_leg(
     *,
     repeat: bool = False,
     val_bank: np.ndarray | None = None,
+    extra_meta: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
-    counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``)."""
+    counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``);
+    ``extra_meta``: more keys for the expert's meta (a race's record)."""
     configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -397,6 +454,7 @@ def _train_leg(
         "sb3_algo": "PPO",
         "num_envs": num_envs or params.env.num_envs,
         "heading_frame": params.phase(phase).heading_frame,
+        **(extra_meta or {}),
     }
     venv = make_train_env(params, phase, seed, num_envs, start_bank)
     rows: list[dict[str, Any]] = []
