@@ -322,3 +322,86 @@ def test_select_survives_a_resume(tmp_path, params_file):
     assert len(steps) == 7680 // 640 + 1  # every update of the whole run, and the last policy
     best = max(s for _, s in chosen["validation"])
     assert chosen["validation_success"] == pytest.approx(best, abs=1e-4)
+
+
+def _race_params(seeds=3):
+    import dataclasses
+
+    from pipeline.config import RaceConfig, SelectConfig, load_params
+
+    p = load_params(ROOT / "params.yaml")
+    sel = SelectConfig(phases=("pushoff",), every=1, episodes=12, seed=4000)
+    race = RaceConfig(phases=("pushoff",), seeds=seeds, timesteps_smoke=1280, timesteps_full=1280)
+    return dataclasses.replace(p, train=dataclasses.replace(p.train, select=sel, race=race))
+
+
+def test_race_goes_on_from_the_best_seed(tmp_path, monkeypatch):
+    """``train.race``: each seed trains a short run; the one with the best validation success
+    (a tie: the first) goes on to the budget from its own folder, with env seed ``its seed + 3``."""
+    import pipeline.experts.train as T
+
+    scores = {4: 0.30, 1004: 0.70, 2004: 0.70}
+    calls = []
+
+    def fake_leg(phase, params, out_dir, total, seed, resume, num_envs, progress, bank, init_from, **kw):
+        calls.append({"seed": seed, "total": total, "init_from": init_from, **kw})
+        chosen = {"validation_success": scores.get(seed), "timesteps": total}
+        return {"seed": seed, "timesteps": total, "selected": chosen}
+
+    monkeypatch.setattr(T, "_train_leg", fake_leg)
+    meta = T.train_expert("pushoff", _race_params(), tmp_path / "pushoff", total_timesteps=2560, seed=4)
+    assert [c["seed"] for c in calls] == [4, 1004, 2004, 1007]
+    assert all(c["total"] == 1280 and c["init_from"] is None for c in calls[:3])
+    final = calls[-1]
+    assert final["total"] == 2560 and final["init_from"] == tmp_path / "pushoff" / "race" / "seed_1004"
+    race = final["extra_meta"]["race"]
+    assert race["winner"] == 1004 and [r["validation_success"] for r in race["runs"]] == [0.3, 0.7, 0.7]
+    assert meta["seed"] == 1007
+
+
+def test_race_end_to_end_and_resume(tmp_path, monkeypatch):
+    """The real race: every seed's run is kept under ``race/``, the expert's curve continues the
+    winner's, its meta names each run's validation score; a resume does not train the runs again."""
+    import pipeline.experts.train as T
+
+    p = _race_params(seeds=2)
+    out = tmp_path / "pushoff"
+    meta = T.train_expert("pushoff", p, out, total_timesteps=2560, seed=4, num_envs=10)
+    race = meta["race"]
+    assert race["seeds"] == [4, 1004] and race["timesteps"] == 1280
+    for r in race["runs"]:
+        m = json.loads((out / "race" / f"seed_{r['seed']}" / "meta.json").read_text())
+        assert m["timesteps"] == 1280 and m["selected"]["validation_success"] == r["validation_success"]
+    win = race["winner"]
+    assert win == max(race["runs"], key=lambda r: r["validation_success"])["seed"]
+
+    def raw(rows):  # reward_norm is the curve's own max-normalised column
+        return [{k: v for k, v in r.items() if k != "reward_norm"} for r in rows]
+
+    winner_rows = raw(curve(out / "race" / f"seed_{win}" / "curve.csv"))
+    rows = raw(curve(out / "curve.csv"))
+    assert rows[: len(winner_rows)] == winner_rows and len(rows) == 4  # 2560 steps = 4 updates of 640
+    assert json.loads((out / "meta.json").read_text())["race"] == race
+    legs = []
+    real = T._train_leg
+    monkeypatch.setattr(T, "_train_leg", lambda *a, **kw: legs.append(a[4]) or real(*a, **kw))
+    T.train_expert("pushoff", p, out, total_timesteps=2560, seed=4, num_envs=10, resume=True)
+    assert legs == [win + 3]  # the complete runs are read back, only the last leg trains
+
+
+def test_race_needs_the_validation_and_keeps_other_hashes():
+    """A raced phase must be scored (``train.select``); a phase not raced keeps its params hash."""
+    import dataclasses
+
+    from pipeline.config import RaceConfig, TrainConfig, load_params
+    from pipeline.errors import ConfigError
+    from pipeline.experts.train import params_hash
+
+    p = _race_params()
+    with pytest.raises(ConfigError, match="train.select.phases"):
+        TrainConfig(**{**{f.name: getattr(p.train, f.name) for f in dataclasses.fields(TrainConfig)},
+                       "race": RaceConfig(phases=("flight",))})  # fmt: skip
+    plain = load_params(ROOT / "params.yaml")
+    unraced = dataclasses.replace(plain, train=dataclasses.replace(plain.train, race=None))
+    assert params_hash(plain, "flight") == params_hash(unraced, "flight")
+    assert params_hash(plain, "landing") != params_hash(unraced, "landing")
