@@ -173,6 +173,7 @@ train:
   # listed trains `seeds` seeds (seed, seed + stride, ...) for timesteps_<profile> steps; the one with
   # the best validation success (train.select) goes on to the budget. The landing drew a run that
   # never learned the crouch on 1 seed in 4 (docs/experiments.md 2026-12-18); it shows by 1-2M steps.
+  # Not with warm_start (that run goes on from a given expert).
   race:
     phases: [landing]
     seeds: 3

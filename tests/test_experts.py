@@ -167,9 +167,16 @@ def test_same_seed_same_expert(smoke_expert, tmp_path, params_file):
 
 
 def test_resume_after_kill_continues_the_step_counter(tmp_path, params_file):
+    """One training leg (the race off: its runs' resume is test_race_end_to_end_and_resume)."""
+    import yaml
+
+    raw = yaml.safe_load(params_file.read_text())
+    raw["train"]["race"]["phases"] = []
+    pf = tmp_path / "params.yaml"
+    pf.write_text(yaml.safe_dump(raw, sort_keys=False))
     out = tmp_path / "landing"
     cmd = ["train-expert", "landing", "--timesteps", "96000", "--checkpoint-every", "1"]
-    cmd += ["--out", str(out), "--params", str(params_file)]
+    cmd += ["--out", str(out), "--params", str(pf)]
     meta = out / "checkpoint" / "meta.json"
     killed_at = kill_after_checkpoint([JUMP, *cmd], meta, 12800)
     assert 0 < killed_at < 96000
@@ -389,19 +396,28 @@ def test_race_end_to_end_and_resume(tmp_path, monkeypatch):
     assert legs == [win + 3]  # the complete runs are read back, only the last leg trains
 
 
-def test_race_needs_the_validation_and_keeps_other_hashes():
-    """A raced phase must be scored (``train.select``); a phase not raced keeps its params hash."""
+def test_race_needs_the_validation_and_keeps_other_hashes(tmp_path):
+    """A raced phase must be scored (``train.select``): one-line error before anything trains. A
+    phase not raced keeps its params hash, and so does a warm-started run (which is not raced)."""
     import dataclasses
 
-    from pipeline.config import RaceConfig, TrainConfig, load_params
-    from pipeline.errors import ConfigError
-    from pipeline.experts.train import params_hash
+    from pipeline.config import SelectConfig, load_params
+    from pipeline.errors import JumpError
+    from pipeline.experts.train import params_hash, train_expert
+    from tests.conftest import RELEASE
 
     p = _race_params()
-    with pytest.raises(ConfigError, match="train.select.phases"):
-        TrainConfig(**{**{f.name: getattr(p.train, f.name) for f in dataclasses.fields(TrainConfig)},
-                       "race": RaceConfig(phases=("flight",))})  # fmt: skip
+    unscored = dataclasses.replace(
+        p, train=dataclasses.replace(p.train, select=SelectConfig(phases=("flight",)))
+    )
+    with pytest.raises(JumpError, match="train.select.phases"):
+        train_expert("pushoff", unscored, tmp_path / "pushoff", total_timesteps=1280, num_envs=10)
+    assert not (tmp_path / "pushoff").exists()
     plain = load_params(ROOT / "params.yaml")
     unraced = dataclasses.replace(plain, train=dataclasses.replace(plain.train, race=None))
     assert params_hash(plain, "flight") == params_hash(unraced, "flight")
     assert params_hash(plain, "landing") != params_hash(unraced, "landing")
+    warm = dataclasses.replace(plain, train=dataclasses.replace(plain.train, warm_start=str(RELEASE)))
+    warm_unraced = dataclasses.replace(warm, train=dataclasses.replace(warm.train, race=None))
+    assert not warm.train.raced("landing")
+    assert params_hash(warm, "landing") == params_hash(warm_unraced, "landing")

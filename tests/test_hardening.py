@@ -240,12 +240,12 @@ def test_a_nan_action_is_refused(tmp_path):
 
 
 def test_a_curve_from_before_a_new_reward_term_fine_tunes(tmp_path):
-    """An expert trained before a reward term existed (the release, with ``train.warm_start``) has no
-    column for it; fine-tuned now, its old rows come back without it and are written back empty."""
+    """An expert trained before a reward term existed (the nominal release, with ``train.warm_start``)
+    has no column for it; fine-tuned now, its old rows come back without it and are written back empty."""
     from pipeline.experts.train import curve_fields
     from pipeline.io.artifacts import read_curve, write_curve
 
-    old = read_curve(RELEASE / "landing" / "curve.csv")
+    old = read_curve(RELEASE / "nominal" / "landing" / "curve.csv")
     assert old and "reward/k" not in old[0]
     new = {**old[-1], "update": old[-1]["update"] + 1, "reward/k": 0.5}
     path = tmp_path / "curve.csv"

@@ -271,16 +271,10 @@ class TrainConfig:
     select: SelectConfig | None = None
     race: RaceConfig | None = None
 
-    def __post_init__(self) -> None:
-        if self.race is None:
-            return
-        scored = self.select.phases if self.select is not None else ()
-        unscored = [ph for ph in self.race.phases if ph not in scored]
-        if unscored:
-            raise ConfigError(
-                f"params.yaml: 'train.race.phases' lists {unscored[0]!r}, which 'train.select.phases' "
-                "does not: a race is judged on the validation starts"
-            )
+    def raced(self, phase: str) -> bool:
+        """``phase`` is trained by a race of seeds (:class:`RaceConfig`). Not with ``warm_start``:
+        that run goes on from a given expert, there is no draw of a fresh start to race."""
+        return self.race is not None and phase in self.race.phases and not self.warm_start
 
 
 @dataclass(frozen=True)

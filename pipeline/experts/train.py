@@ -99,9 +99,8 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
     sel = params.train.select
     if sel is not None and phase in sel.phases:  # only when on: the expert is another one
         spec["select"] = asdict(sel)
-    race = params.train.race
-    if race is not None and phase in race.phases:  # only when on: unraced experts keep their hashes
-        spec["race"] = asdict(race)
+    if params.train.raced(phase):  # only when on: unraced experts keep their hashes
+        spec["race"] = asdict(params.train.race)
     if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
         spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
     blob = json.dumps(spec, sort_keys=True, default=str)
@@ -312,6 +311,13 @@ def train_expert(
         raise JumpError(f"total timesteps must be > 0, got {total_timesteps}")
     if finetune_timesteps < 0:
         raise JumpError(f"fine-tune timesteps must be >= 0, got {finetune_timesteps}")
+    raced = params.train.raced(phase)
+    if raced and (params.train.select is None or phase not in params.train.select.phases):
+        raise JumpError(
+            f"train.race lists {phase}, which train.select.phases does not: a race is judged on validation"
+        )
+    if raced and finetune_timesteps and params.phase(phase).finetune is not None:
+        raise JumpError(f"train.race: {phase} has a fine-tune; race a phase trained in one leg")
     bank = val = None
     if phase in PREVIOUS_PHASE:
         made = make_bank(phase, params, upstream)
@@ -319,10 +325,7 @@ def train_expert(
         bank = made.states
         val = made.chain_states if made.chain_states is not None else made.states
     args = (resume, num_envs, progress, bank)
-    race = params.train.race
-    if race is not None and phase in race.phases:
-        if params.train.warm_start or (finetune_timesteps and params.phase(phase).finetune is not None):
-            raise JumpError(f"train.race: {phase} has a fine-tune or a warm start; race a one-leg phase")
+    if raced:
         return _race(phase, params, Path(out_dir), total_timesteps, seed, args, val)
     if params.train.warm_start:  # one leg from the given expert, with the fine-tune settings if any
         src = Path(params.train.warm_start) / phase
