@@ -395,6 +395,38 @@ stages:
       - reports/metrics.json:
           cache: false
 
+  evaluate_ablation:
+    cmd: python -m stages.evaluate ablation
+    deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config
+      - pipeline/control
+      - pipeline/corrector
+      - pipeline/data
+      - pipeline/errors.py
+      - pipeline/evaluation
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/evaluate.py
+      - models/release/nominal
+    params:
+      - env
+      - phases
+      - transitions
+      - disturbance
+      - corrector.teacher
+      - corrector.search
+      - corrector.net.max_correction
+      - evaluate
+      - ablation
+    metrics:
+      - reports/ablation.json:
+          cache: false
+
   sweep:
     cmd: python -m stages.evaluate sweep
     deps:
@@ -453,6 +485,7 @@ stages:
       - reports/metrics.json
       - reports/sweep.json
       - reports/experts.json
+      - reports/ablation.json
       - reports/trajectories.npz
       - models/experts/pushoff
       - models/experts/flight
@@ -469,6 +502,8 @@ stages:
       - corrector.net.max_correction
       - sweep
       - report
+      - ablation
+      - robust
     outs:
       - reports/report.md:
           cache: false

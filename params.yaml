@@ -298,6 +298,13 @@ evaluate:
   max_time: 6.0
   record_envs: 20         # trajectories kept for the report (seed 1, nominal and Table 2)
 
+# The chain set beside this one (issue 20, deliverable 6; DVC stage evaluate_ablation ->
+# reports/ablation.json, shown by the report): `variants` of the experts in `controller` (its correctors
+# in controller/corrector/) on the matrix's conditions, seeds and episodes (evaluate).
+ablation:
+  controller: models/release/nominal   # the nominal-trained chain of 2026-12-18 (frozen; the paper's recipe)
+  variants: [hard, rl]
+
 # The disturbance sweep beyond the paper (DVC stage sweep -> reports/sweep.json): each variant at
 # Table 2 x each scale, on seed sets disjoint from the matrix's (200 episodes per point).
 sweep:

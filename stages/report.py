@@ -22,6 +22,7 @@ def main(
         sweep_path=Path(out) / "sweep.json",
         trajectories_path=Path(out) / "trajectories.npz",
         experts_path=Path(out) / "experts.json",
+        ablation_path=Path(out) / "ablation.json",
         out=Path(out),
         params=load_params(params_path),
         progress=lambda s: print(s, flush=True),

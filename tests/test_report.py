@@ -27,9 +27,16 @@ def jump(*args, check=True):
 def test_readme_results_are_the_pipelines_own():
     """The README's results block is what the report stage wrote (reports/results.md), and that is
     the table of the committed matrix (reports/metrics.json)."""
+    from pipeline.config import load_params
+    from pipeline.reporting.report import results_markdown
+
     written = (ROOT / "reports/results.md").read_text()
     assert readme_results(ROOT / "README.md") == written
-    assert results_table(json.loads((ROOT / "reports/metrics.json").read_text())) == written
+    metrics = json.loads((ROOT / "reports/metrics.json").read_text())
+    assert written.startswith(results_table(metrics))
+    ablation = json.loads((ROOT / "reports/ablation.json").read_text())
+    params = load_params(ROOT / "params.yaml")
+    assert results_markdown(Path("models/experts"), metrics, ablation, params) == written
 
 
 def test_update_readme_replaces_only_the_block(tmp_path):
@@ -145,3 +152,69 @@ def test_the_report_shows_the_evaluations_records_and_simulates_nothing(tmp_path
                       render=False).read_text()  # fmt: skip
     assert "the first 2 envs of evaluation seed 7" in md
     assert (tmp_path / "out/figures/height.png").stat().st_size > 1000
+
+
+def test_the_ablation_evaluates_the_nominal_chain_beside_this_one(tmp_path, params_file):
+    """`python -m stages.evaluate ablation` runs the matrix on `params.ablation`'s chain (its experts
+    and its own correctors), and the report sets its rows beside this chain's."""
+    import dataclasses
+    import os
+
+    from pipeline.config import load_params
+    from pipeline.evaluation.matrix import load_trajectories
+    from pipeline.reporting.report import build_report
+
+    raw = yaml.safe_load(params_file.read_text())
+    raw["evaluate"].update(episodes=3, seeds=[11, 12], max_time=1.5, record_envs=2)
+    raw["ablation"] = {"controller": str(RELEASE / "nominal"), "variants": ["hard", "rl"]}
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    argv = [sys.executable, "-m", "stages.evaluate", "ablation", "models/experts", "models/corrector", path]
+    subprocess.run(argv, cwd=tmp_path, env=env, check=True, capture_output=True, text=True)
+    ab = json.loads((tmp_path / "reports/ablation.json").read_text())
+    assert list(ab) == ["hard", "rl"]
+    for v in ab:
+        assert set(ab[v]) == {"nominal", "disturbed", "disturbed_2x", "nominal_5_cycles"}
+        assert all(len(c["success_rate_per_seed"]) == 2 and c["episodes"] == 6 for c in ab[v].values())
+    # the rl rows ran the nominal chain's corrector (it corrects); hard switching corrects nothing
+    assert max(max(j) for j in ab["rl"]["disturbed"]["correction_abs_mean_per_joint"].values()) > 0
+    assert max(max(j) for j in ab["hard"]["disturbed"]["correction_abs_mean_per_joint"].values()) == 0
+
+    params = load_params(path)
+    traj = tmp_path / "t.npz"
+    from pipeline.evaluation.matrix import record_trajectories, save_trajectories
+
+    p = dataclasses.replace(params, evaluate=dataclasses.replace(params.evaluate, seeds=(7,)))
+    save_trajectories(traj, record_trajectories(RELEASE, p, variants=["hard"]))
+    assert ("hard", "disturbed") in load_trajectories(traj)
+    build_report(controller=RELEASE, correctors={}, metrics_path=RELEASE / "corrector/eval.json",
+                 sweep_path=None, trajectories_path=traj, out=tmp_path / "out", params=params,
+                 ablation_path=tmp_path / "reports/ablation.json", render=False)  # fmt: skip
+    results = (tmp_path / "out/results.md").read_text()
+    rows = [r for r in results.splitlines() if r.startswith(f"| `{RELEASE}")]
+    assert [r.split(" | ")[1] for r in rows] == ["hard", "rl", "hard", "rl"]  # the ablation's, then ours
+    shown = " / ".join(f"{x:.2f}" for x in ab["rl"]["disturbed"]["success_rate_per_seed"])
+    assert f"({shown})" in rows[1]
+    assert "### The chains side by side" in (tmp_path / "out/report.md").read_text()
+
+
+def test_the_ablation_needs_its_block(tmp_path, params_file):
+    """Without `ablation` in params.yaml the stage stops with one line naming the block; a variant
+    that does not exist is refused when the params load."""
+    import os
+
+    from pipeline.config import parse_params
+    from pipeline.errors import ConfigError
+
+    raw = yaml.safe_load(params_file.read_text())
+    raw.pop("ablation", None)
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    argv = [sys.executable, "-m", "stages.evaluate", "ablation", "models/experts", "models/corrector", path]
+    r = subprocess.run(argv, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert r.returncode != 0 and "no 'ablation' block" in r.stderr
+    raw["ablation"] = {"controller": "x", "variants": ["hard", "fancy"]}
+    with pytest.raises(ConfigError, match="ablation.variants"):
+        parse_params(raw)

@@ -126,9 +126,14 @@ def release_corrector_cmd(
         help="The matrix of these models (the evaluate stage's) -> DST/eval.json.",
     ),
     sweep: Path = typer.Option(Path("reports/sweep.json"), help="Their disturbance sweep -> DST/sweep.json."),
+    ablation: Path = typer.Option(
+        Path("reports/ablation.json"),
+        help="The matrix of the chain set beside them (evaluate_ablation), if any -> DST/ablation.json.",
+    ),
 ) -> None:
     """Copy the trained correctors (bc, rl) into the release folder with a model card, and the
-    evaluation of the same models (the evaluate and sweep stages' JSON) beside them."""
+    evaluation of the same models (the evaluate and sweep stages' JSON, and the ablation's where it
+    exists) beside them."""
     import shutil
 
     from pipeline.evaluation.release import release_corrector, write_corrector_evaluation
@@ -139,8 +144,12 @@ def release_corrector_cmd(
     release_corrector(src, dst)
     shutil.copy(metrics, dst / "eval.json")
     shutil.copy(sweep, dst / "sweep.json")
+    written = ["MODEL_CARD.md", "eval.json", "sweep.json"]
+    if ablation.exists():
+        shutil.copy(ablation, dst / "ablation.json")
+        written.append("ablation.json")
     write_corrector_evaluation(dst)
-    console.print(f"wrote {dst}/MODEL_CARD.md, {dst}/eval.json, {dst}/sweep.json")
+    console.print("wrote " + ", ".join(f"{dst}/{f}" for f in written))
 
 
 @app.command("search-teacher")

@@ -114,6 +114,11 @@ def report_cmd(
         None, help="Evaluation matrix JSON (default: <controller>/corrector/eval.json; the stage: reports/)."
     ),
     sweep: Path | None = typer.Option(None, help="Sweep JSON (default: <controller>/corrector/sweep.json)."),
+    ablation: Path | None = typer.Option(
+        None,
+        help="The matrix of the chain set beside this one (params.yaml: ablation; default: "
+        "<controller>/corrector/ablation.json, shown where it exists).",
+    ),
     trajectories: Path | None = typer.Option(
         None,
         help="The evaluation's recorded trajectories (the evaluate stage: reports/trajectories.npz). "
@@ -152,6 +157,7 @@ def report_cmd(
         sweep_path=sweep or controller / "corrector" / "sweep.json",
         trajectories_path=traj,
         experts_path=controller / "eval.json",
+        ablation_path=ablation or controller / "corrector" / "ablation.json",
         out=out,
         params=p,
         render=render,

@@ -17,9 +17,11 @@ from pipeline.config.names import (
     PHASES,
     TRANSITION_PHASES,
     TRANSITIONS,
+    VARIANTS,
     check_phase,
 )
 from pipeline.config.schema import (
+    AblationConfig,
     BCConfig,
     BenchConfig,
     BlowupConfig,
@@ -59,6 +61,7 @@ from pipeline.config.schema import (
 )
 
 __all__ = [
+    "AblationConfig",
     "BCConfig",
     "BenchConfig",
     "BlowupConfig",
@@ -96,6 +99,7 @@ __all__ = [
     "SuccessConfig",
     "SweepConfig",
     "TRANSITIONS",
+    "VARIANTS",
     "TRANSITION_PHASES",
     "Targets",
     "TeacherConfig",

@@ -8,7 +8,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from pipeline.config.names import check_phase
+from pipeline.config.names import VARIANTS, check_phase
 from pipeline.errors import ConfigError
 
 
@@ -452,6 +452,23 @@ class EvaluateConfig:
 
 
 @dataclass(frozen=True)
+class AblationConfig:
+    """The chain the evaluation sets beside this one (issue 20, deliverable 6; the DVC stage
+    ``evaluate_ablation`` -> ``reports/ablation.json``): ``variants`` of the experts in
+    ``controller`` (its correctors in ``controller/corrector/<variant>``) on the matrix's conditions,
+    seeds and episodes (``evaluate``). ``models/release/nominal``: the nominal-trained chain."""
+
+    controller: str
+    variants: tuple[str, ...] = ("hard", "rl")
+
+    def __post_init__(self) -> None:
+        bad = [v for v in self.variants if v not in VARIANTS]
+        if bad or not self.variants:
+            want, got = ", ".join(VARIANTS), list(self.variants)
+            raise ConfigError(f"params.yaml: 'ablation.variants' must be some of {want}, got {got}")
+
+
+@dataclass(frozen=True)
 class EvalExpertsConfig:
     """The DVC stage ``eval_experts``: each expert on its phase, ``episodes`` envs on each seed of
     ``seeds`` (disjoint start sets; none a training seed: seed, seed + 1, seed + 2)."""
@@ -507,6 +524,7 @@ class Params:
     repeat: RepeatConfig | None = None
     eval_experts: EvalExpertsConfig | None = None
     robust: RobustConfig | None = None
+    ablation: AblationConfig | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     def profile_value(self, smoke: int, full: int, profile: str | None = None) -> int:

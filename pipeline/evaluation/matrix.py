@@ -37,15 +37,13 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import CYCLE_SECONDS, TRANSITIONS, Params
+from pipeline.config import CYCLE_SECONDS, TRANSITIONS, VARIANTS, Params
 from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
 from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
 from pipeline.experts.policy import load_experts
 from pipeline.robot import state as S
 from pipeline.task.disturbance import NOMINAL, Disturbance
-
-VARIANTS = ("hard", "teacher", "bc", "rl")
 
 
 def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | None) -> Corrector | None:

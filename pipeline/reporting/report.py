@@ -36,6 +36,7 @@ from pipeline.reporting.plots import (
     plot_trajectories_3d,
 )
 from pipeline.reporting.tables import (
+    ablation_table,
     cycles_table,
     experts_table,
     landing_table,
@@ -108,6 +109,38 @@ def render_media(
     return strip, write_video(clips, fig_dir / "jump.mp4", fps=rc.fps)
 
 
+def ablation_section(
+    controller: Path, metrics: dict[str, Any], ablation: dict[str, Any], params: Params
+) -> str:
+    """The ablation's table (issue 20, deliverable 6) with its heading and what each chain is:
+    ``params.ablation``'s chain, then this one, each with the variants the ablation evaluates."""
+    assert params.ablation is not None
+    k = params.robust.scale_max if params.robust is not None else 0.0
+    this = f"`{controller}` (push-off crouches {f'× Table 2 U(0, {k:g})' if k > 0 else 'nominal'})"
+    chains = {
+        f"`{params.ablation.controller}`": ablation,
+        this: {v: metrics[v] for v in ablation if v in metrics},
+    }
+    return (
+        "### The chains side by side\n\n"
+        + ablation_table(chains)
+        + "\n\nThe same starts in every row (the matrix's seeds and episodes; mean success, per seed in "
+        f"brackets). `{params.ablation.controller}` is the chain `params.yaml: ablation` sets beside "
+        "this one (its README says how it was trained; `reports/ablation.json`).\n"
+    )
+
+
+def results_markdown(
+    controller: Path, metrics: dict[str, Any], ablation: dict[str, Any] | None, params: Params
+) -> str:
+    """``results.md`` (the README's results block): the results table, then the ablation's where
+    there is one."""
+    results = results_table(metrics)
+    if ablation is not None and params.ablation is not None:
+        results += "\n" + ablation_section(controller, metrics, ablation, params)
+    return results
+
+
 def build_report(
     *,
     controller: Path,
@@ -118,13 +151,16 @@ def build_report(
     out: Path,
     params: Params,
     experts_path: Path | None = None,
+    ablation_path: Path | None = None,
     render: bool = True,
     progress: Callable[[str], None] = lambda s: None,
 ) -> Path:
     """Write ``out/report.md``, ``out/results.md`` and ``out/figures/*``; returns the report's path.
     ``trajectories_path``: the evaluation's records (:func:`pipeline.evaluation.matrix.save_trajectories`)
     the plots and the video show. ``experts_path``: the experts' figures on their seed sets
-    (``reports/experts.json``), if any."""
+    (``reports/experts.json``), if any. ``ablation_path``: the matrix of the chain set beside this
+    one (``reports/ablation.json``, ``params.ablation``), if any: the report and ``results.md`` show
+    both chains' hard and corrected rows side by side."""
     metrics = _null_to_nan(read_json(metrics_path, "evaluation matrix"))
     missing = [k for k in ("hard",) if k not in metrics]
     if missing or any("nominal" not in c or "disturbed" not in c for c in metrics.values()):
@@ -133,6 +169,8 @@ def build_report(
     sweep = _null_to_nan(sweep) if sweep is not None else None  # (None itself would read as NaN)
     has_experts = experts_path is not None and experts_path.exists()
     experts = _null_to_nan(read_json(experts_path, "expert evaluation")) if has_experts else None
+    has_ablation = ablation_path is not None and ablation_path.exists() and params.ablation is not None
+    ablation = _null_to_nan(read_json(ablation_path, "ablation matrix")) if has_ablation else None
     fig_dir = out / FIGURES
     fig_dir.mkdir(parents=True, exist_ok=True)
     dt = params.env.control_dt
@@ -179,7 +217,7 @@ def build_report(
         )
         progress("filmstrip and video")
 
-    results = results_table(metrics)
+    results = results_markdown(controller, metrics, ablation, params)
     c0 = metrics["hard"]["nominal"]
     md = [
         "# One-legged jump: evaluation report",

@@ -194,3 +194,28 @@ def sweep_table(sweep: dict[str, dict[str, dict[str, Any]]]) -> str:
             + " |"
         )
     return "\n".join(lines)
+
+
+#: the matrix's conditions the ablation shows, and their column heads
+ABLATION_CONDITIONS = {
+    "nominal": "nominal",
+    "disturbed": "Table 2",
+    "disturbed_2x": "2× Table 2",
+    "nominal_5_cycles": "5 jumps, nominal",
+}
+
+
+def ablation_table(chains: dict[str, dict[str, dict[str, Any]]]) -> str:
+    """Chains side by side (issue 20, deliverable 6): ``{chain label: matrix}``, each matrix as
+    :func:`pipeline.evaluation.matrix.evaluate_matrix` writes it; one row per chain x variant, each
+    cell the mean success (per seed)."""
+    lines = _md_table(["chain", "variant", *ABLATION_CONDITIONS.values()])
+    for label, matrix in chains.items():
+        for v, conds in matrix.items():
+            cells = []
+            for c in ABLATION_CONDITIONS:
+                r = conds.get(c)
+                per = " / ".join(f"{x:.2f}" for x in r["success_rate_per_seed"]) if r else ""
+                cells.append(f"**{_f(r['success_rate'])}** ({per})" if r else "n/a")
+            lines.append(f"| {label} | {v} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
