@@ -47,6 +47,7 @@ STAGES = [
     "train_corrector_bc",
     "train_corrector_rl",
     "evaluate",
+    "evaluate_ablation",
     "sweep",
     "report",
 ]
@@ -203,6 +204,10 @@ def test_report(repro):
         assert f"figures/{name}.png" in md
     assert (figs / "jump.mp4").stat().st_size > 1000
     assert not list(figs.glob(".*tmp*")), "temp files left"
+    # the nominal chain beside this one, on the same starts (evaluate_ablation)
+    ab = json.loads((copy / "reports/ablation.json").read_text())
+    assert list(ab) == ["hard", "rl"] and ab["hard"]["disturbed"]["episodes"] == 4
+    assert "### The chains side by side" in md and "| `models/release/nominal` | rl |" in md
 
 
 def test_report_param_reruns_only_the_report(repro):
