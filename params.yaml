@@ -212,6 +212,8 @@ repeat:
 # Robust experts (issue 20; extension, pipeline/task/disturbance.py): the push-off trains from crouches with
 # Table 2 errors x U(0, scale_max) (its 3 -> 1 hand-over starts stay as they are); the flight's bank
 # holds those takeoffs and the landing's those flights' touchdowns. 0: the paper's nominal chain.
+# 1.5 from scratch: the landing settles 0.71 from the nominal touchdowns (0.90 at 0); as a fine-tune of
+# the nominal chain it gains under Table 2 (probe, docs/experiments.md 2026-12-18 session 31)
 robust:
   scale_max: 0.0
 
