@@ -42,7 +42,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/bench_ppo.py
-      - models/release
+      - models/release/pushoff
+      - models/release/flight
+      - models/release/landing
     params:
       - env
       - train.ppo
