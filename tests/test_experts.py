@@ -421,3 +421,21 @@ def test_race_needs_the_validation_and_keeps_other_hashes(tmp_path):
     warm_unraced = dataclasses.replace(warm, train=dataclasses.replace(warm.train, race=None))
     assert not warm.train.raced("landing")
     assert params_hash(warm, "landing") == params_hash(warm_unraced, "landing")
+
+
+def test_a_robust_pushoff_is_judged_on_the_nominal_crouches(params):
+    """With ``robust.scale_max`` > 0 the push-off's bar (the top-level figures) stays on the nominal
+    crouches, the same episodes as with it off; the disturbed crouches it trained on are ``robust``."""
+    import dataclasses
+
+    from pipeline.config import RobustConfig
+    from pipeline.experts.evaluate import evaluate_expert
+    from tests.conftest import RELEASE
+
+    model = RELEASE / "pushoff_crouch"
+    nominal = evaluate_expert("pushoff", model, params, episodes=8, seed=5)
+    robust = dataclasses.replace(params, robust=RobustConfig(scale_max=1.5))
+    r = evaluate_expert("pushoff", model, robust, episodes=8, seed=5)
+    assert "robust" not in nominal
+    assert {k: v for k, v in r.items() if k != "robust"} == nominal
+    assert r["robust"]["start_com_foot_m_mean"] > nominal["start_com_foot_m_mean"]  # Table 2 starts

@@ -36,7 +36,9 @@ flight's own start noise) and ``chain``, on the same takeoffs as the composed ch
 
 Push-off, twice when its folder has a bank (the repeat leg's, ``repeat``): the top-level figures on
 its crouches, and ``chain`` on the chain's 3 -> 1 hand-overs alone (where the cycle's later jumps
-start), both plus the push-off's own start noise.
+start), both plus the push-off's own start noise. With ``robust.scale_max`` > 0 the top-level
+figures stay on the nominal crouches and ``robust`` holds those on the crouches it trained on (Table 2
+x U(0, scale_max)).
 """
 
 from __future__ import annotations
@@ -78,6 +80,11 @@ def evaluate_expert(
     if expert.phase and expert.phase != phase:
         raise JumpError(f"{model} holds a {expert.phase} expert, not a {phase} one")
     out = {"phase": phase, "model": str(model), "episodes": episodes, "seed": seed}
+    if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
+        # the bar is judged on the nominal crouches (the paper's starts, where the chain's first jump
+        # starts); the crouches x Table 2 U(0, scale_max) it trained on are a second figure
+        out["robust"] = phase_figures(phase, expert, params, episodes, seed, None)
+        params = dataclasses.replace(params, robust=None)
     bank = load_bank(model) if phase in PREVIOUS_PHASE else None
     out.update(phase_figures(phase, expert, params, episodes, seed, None if bank is None else bank.states))
     if bank is not None and bank.chain_states is not None and params.phase(phase).init.from_expert_noise:
