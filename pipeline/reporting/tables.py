@@ -21,6 +21,15 @@ PAPER = {
 }
 
 
+#: the matrix's conditions the results and the ablation show, and their column heads
+CONDITION_HEADS = {
+    "nominal": "nominal",
+    "disturbed": "Table 2",
+    "disturbed_2x": "2× Table 2",
+    "nominal_5_cycles": "5 jumps, nominal",
+}
+
+
 def _md_table(header: list[str]) -> list[str]:
     """A markdown table's first two lines: the header and its separator."""
     return ["| " + " | ".join(header) + " |", "| --- " * len(header) + "|"]
@@ -33,14 +42,10 @@ def _f(x: float, fmt: str = ".3f") -> str:
 def results_table(metrics: dict[str, Any]) -> str:
     """The README's results table: success per condition and the nominal jump, per variant."""
     lines = _md_table(
-        ["variant", "nominal", "Table 2", "2× Table 2", "5 jumps, nominal", "nominal apex (m)",
-         "nominal landing vs start x / y (m)"]
-    )  # fmt: skip
+        ["variant", *CONDITION_HEADS.values(), "nominal apex (m)", "nominal landing vs start x / y (m)"]
+    )
     for v, c in metrics.items():
-        cells = [
-            c[k]["success_rate"] if k in c else None
-            for k in ("disturbed", "disturbed_2x", "nominal_5_cycles")
-        ]
+        cells = [c[k]["success_rate"] if k in c else None for k in list(CONDITION_HEADS)[1:]]
         n = c["nominal"]
         lines.append(
             f"| {v} | {_f(n['success_rate'])} | {' | '.join(_f(x) for x in cells)} | "
@@ -196,26 +201,20 @@ def sweep_table(sweep: dict[str, dict[str, dict[str, Any]]]) -> str:
     return "\n".join(lines)
 
 
-#: the matrix's conditions the ablation shows, and their column heads
-ABLATION_CONDITIONS = {
-    "nominal": "nominal",
-    "disturbed": "Table 2",
-    "disturbed_2x": "2× Table 2",
-    "nominal_5_cycles": "5 jumps, nominal",
-}
-
-
 def ablation_table(chains: dict[str, dict[str, dict[str, Any]]]) -> str:
     """Chains side by side (issue 20, deliverable 6): ``{chain label: matrix}``, each matrix as
     :func:`pipeline.evaluation.matrix.evaluate_matrix` writes it; one row per chain x variant, each
     cell the mean success (per seed)."""
-    lines = _md_table(["chain", "variant", *ABLATION_CONDITIONS.values()])
+
+    def cell(r: dict[str, Any] | None) -> str:
+        if r is None:
+            return "n/a"
+        per = " / ".join(f"{x:.2f}" for x in r["success_rate_per_seed"])
+        return f"**{_f(r['success_rate'])}** ({per})"
+
+    lines = _md_table(["chain", "variant", *CONDITION_HEADS.values()])
     for label, matrix in chains.items():
         for v, conds in matrix.items():
-            cells = []
-            for c in ABLATION_CONDITIONS:
-                r = conds.get(c)
-                per = " / ".join(f"{x:.2f}" for x in r["success_rate_per_seed"]) if r else ""
-                cells.append(f"**{_f(r['success_rate'])}** ({per})" if r else "n/a")
-            lines.append(f"| {label} | {v} | " + " | ".join(cells) + " |")
+            cells = " | ".join(cell(conds.get(c)) for c in CONDITION_HEADS)
+            lines.append(f"| {label} | {v} | {cells} |")
     return "\n".join(lines)
