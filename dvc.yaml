@@ -313,6 +313,7 @@ stages:
       - corrector.net
       - corrector.bc
       - corrector.teacher
+      - corrector.windows
     outs:
       - models/corrector/bc
     metrics:

@@ -209,13 +209,20 @@ repeat:
   timesteps_smoke: 6400
   timesteps_full: 1500000
 
-# Robust experts (issue 20; extension, pipeline/task/disturbance.py): the push-off trains from crouches with
-# Table 2 errors x U(0, scale_max) (its 3 -> 1 hand-over starts stay as they are); the flight's bank
-# holds those takeoffs and the landing's those flights' touchdowns. 0: the paper's nominal chain.
-# 1.5 from scratch: the landing settles 0.71 from the nominal touchdowns (0.90 at 0); as a fine-tune of
-# the nominal chain it gains under Table 2 (probe, docs/experiments.md 2026-12-18 session 31)
+# Robust experts (issue 20; extension, pipeline/task/disturbance.py). Two uses of scale_max:
+# - in dvc repro (today): the push-off trains from crouches with Table 2 errors x U(0, scale_max) from the
+#   start, so the flight's bank holds those takeoffs and the landing's those flights' touchdowns (1.5 from
+#   scratch: the landing lost its nominal skill, settles 0.71 against 0.90);
+# - `jump train-robust` (the curriculum; not a DVC stage yet): PPO goes on from each nominal expert of
+#   models/experts for timesteps_<profile> more steps in chain order: the push-off from those disturbed
+#   crouches and (a repeat.chain_fraction share) the chain's 3 -> 1 hand-overs, the flight from its
+#   takeoffs, the landing from those touchdowns -> models/chain. 1.5: hard switching under Table 2
+#   0.365 -> 0.48 (docs/experiments.md 2026-12-18, sessions 31 and 32).
+# 0: the paper's nominal chain.
 robust:
   scale_max: 0.0
+  timesteps_smoke: {pushoff: 6400, flight: 6400, landing: 6400}
+  timesteps_full: {pushoff: 1500000, flight: 2000000, landing: 4000000}
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.
@@ -237,6 +244,9 @@ harvest:
 
 # The skill-transition corrector (paper Fig. 4, Eq. 4-5, 8-9; pipeline/corrector/net.py).
 corrector:
+  # the windows the corrector acts in (extension): start (the cycle start's t31 window) and the window
+  # after each switch, t31 t12 t23. BC learns from those windows' frames, PPO acts in them only.
+  windows: [start, t31, t12, t23]
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
     ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
   search:                 # the start's window: labels found by search on copies of the start

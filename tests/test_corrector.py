@@ -273,3 +273,67 @@ def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):
         np.testing.assert_array_equal(runs[12800][k].numpy(), w0[k].numpy(), err_msg=k)
     assert any(not np.allclose(runs[12800][k].numpy(), w0[k].numpy()) for k in critic)
     assert any(not np.allclose(runs[19200][k].numpy(), w0[k].numpy()) for k in actor if "weight" in k)
+
+
+def _acting_windows(params, windows, steps=260):
+    """The kinds of window ("start", "t31", "t12", "t23") in which a constant correction was applied
+    while 6 envs of the released chain ran ``steps`` steps (~two jump cycles)."""
+    ctl = ComposedController(
+        load_experts(RELEASE),
+        params,
+        num_envs=6,
+        seed=3,
+        corrector=lambda inp: np.full((len(inp.env), 6), 0.05),
+        corrector_windows=windows,
+    )
+    names = np.array(["t31", "t12", "t23", "none"])
+    seen: set[str] = set()
+    for _ in range(steps):
+        active = ctl.active_window()
+        kind = np.where(ctl.start_window(np.maximum(active, 0)) & (active == 0), "start", names[active])
+        rec = ctl.step()
+        seen |= set(kind[np.abs(rec.a_trans).sum(axis=1) > 0])
+    return seen
+
+
+@pytest.mark.parametrize(
+    "windows", [("start", "t31", "t12", "t23"), ("start", "t12", "t23"), ("t31",)], ids=lambda w: "+".join(w)
+)
+def test_the_corrector_acts_in_its_windows_only(params, windows):
+    """``corrector.windows``: the correction is applied in the windows listed and nowhere else; the
+    landing -> push-off hand-over's t31 window is told apart from the cycle start's."""
+    assert _acting_windows(params, windows) == set(windows)
+
+
+def test_unknown_corrector_window_is_refused_at_load(tmp_path):
+    from pipeline.config import load_params
+    from pipeline.errors import ConfigError
+
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["windows"] = ["start", "t13"]
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.raises(ConfigError, match="corrector.windows"):
+        load_params(path)
+
+
+def test_a_corrector_keeps_its_windows_from_training_to_evaluation(bc_dir, tmp_path, params):
+    """BC with ``corrector.windows`` [start, t12, t23] learns without the t31 hand-over frames and its
+    meta names the windows; loaded, it acts there only (the evaluation's controller reads them)."""
+    from pipeline.corrector.net import load_corrector
+
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["windows"] = ["start", "t12", "t23"]
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    data, search = bc_dir.parent / "transitions", bc_dir.parent / "search"
+    out = tmp_path / "bc"
+    jump("train-corrector", "bc", "--data", str(data), "--search", str(search), "--controller", str(RELEASE),
+         "--out", str(out), "--profile", "smoke", "--params", str(path))  # fmt: skip
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["windows"] == ["start", "t12", "t23"]
+    assert set(meta["val_frames"]) == {"start", "t12", "t23"}
+    assert "windows" not in json.loads((bc_dir / "meta.json").read_text())  # the default: every window
+    corr = load_corrector(out)
+    ctl = ComposedController(load_experts(RELEASE), params, num_envs=2, seed=0, corrector=corr)
+    assert ctl.corrector_windows == ("start", "t12", "t23")

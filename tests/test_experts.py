@@ -439,3 +439,49 @@ def test_a_robust_pushoff_is_judged_on_the_nominal_crouches(params):
     assert "robust" not in nominal
     assert {k: v for k, v in r.items() if k != "robust"} == nominal
     assert r["robust"]["start_com_foot_m_mean"] > nominal["start_com_foot_m_mean"]  # Table 2 starts
+
+
+def test_the_robust_chain_goes_on_from_the_nominal_one_in_chain_order(tmp_path):
+    """``jump train-robust`` (``robust``): each expert goes on from the nominal one for its budget, the
+    flight from the robust push-off's takeoffs (not the nominal flight's bank), the landing from those
+    flights' touchdowns; a resume finds the chain done; ``scale_max`` 0 copies the nominal chain whole."""
+    import dataclasses
+
+    from pipeline.config import PHASES, PhaseBudget, RobustConfig, load_params
+    from pipeline.experts.train import train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=1280, flight=1280, landing=1280)
+    rob = RobustConfig(scale_max=1.5, timesteps_smoke=budget, timesteps_full=budget)
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    seen: dict[str, list[int]] = {}
+
+    def progress(phase):
+        return lambda steps, row: seen.setdefault(phase, []).append(steps)
+
+    metas = train_robust_chain(p, RELEASE, tmp_path / "chain", num_envs=10, progress=progress)
+    for ph in PHASES:
+        nominal = json.loads((RELEASE / ph / "meta.json").read_text())
+        assert metas[ph]["timesteps"] == nominal["timesteps"] + 1280
+        assert metas[ph]["robust_from"] == str(RELEASE / ph)
+        assert metas[ph]["params_hash"] != nominal["params_hash"]
+        assert seen[ph][-1] == 1280  # the progress counts this leg's steps
+    takeoffs = np.load(tmp_path / "chain" / "flight" / "start_bank.npz")["states"]
+    released = np.load(RELEASE / "flight" / "start_bank.npz")["states"]
+    assert takeoffs.shape[1:] == released.shape[1:] and not np.array_equal(takeoffs[:10], released[:10])
+    before = (tmp_path / "chain" / "landing" / "model.zip").read_bytes()
+    again = train_robust_chain(p, RELEASE, tmp_path / "chain", num_envs=10, resume=True)
+    assert again == {ph: json.loads((tmp_path / "chain" / ph / "meta.json").read_text()) for ph in PHASES}
+    assert (tmp_path / "chain" / "landing" / "model.zip").read_bytes() == before  # done: not retrained
+
+    off = dataclasses.replace(p, robust=dataclasses.replace(rob, scale_max=0.0))
+    train_robust_chain(off, RELEASE, tmp_path / "copy")
+
+    def files(d):
+        return sorted(f.relative_to(d) for f in d.rglob("*") if f.is_file())
+
+    for ph in PHASES:
+        a, b = RELEASE / ph, tmp_path / "copy" / ph
+        assert files(a) == files(b)
+        assert all((a / f).read_bytes() == (b / f).read_bytes() for f in files(a))

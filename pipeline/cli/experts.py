@@ -1,4 +1,4 @@
-"""``jump train-expert|train-pushoff-repeat|eval-expert|release-experts``: the phase experts."""
+"""``jump train-expert|train-pushoff-repeat|train-robust|eval-expert|release-experts``: the phase experts."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import typer
 from rich.table import Table
 
 from pipeline.cli import PARAMS_OPT, app, console, user_errors, write_json
+from pipeline.config import CHAIN_DIR, EXPERTS_DIR
 from pipeline.errors import JumpError
 
 
@@ -115,6 +116,56 @@ def train_pushoff_repeat_cmd(
             resume=resume,
         )
     console.print(f"pushoff (repeat): {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s -> {out}")
+
+
+@app.command("train-robust")
+@user_errors
+def train_robust_cmd(
+    nominal: Path = typer.Option(
+        Path(EXPERTS_DIR), help="The nominal chain to go on from (pushoff/, flight/, landing/)."
+    ),
+    out: Path = typer.Option(Path(CHAIN_DIR), help="Folder of the robust chain (one folder per phase)."),
+    profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
+    seed: int | None = typer.Option(None, help="Seed (default: params seed; the legs use seed + 4, 5, 6)."),
+    resume: bool = typer.Option(False, "--resume", help="Keep finished legs; continue from checkpoints."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """The robust chain (params ``robust``): PPO goes on from each NOMINAL expert in chain order, the
+    push-off from Table 2 x U(0, scale_max) crouches and the chain's 3 -> 1 hand-overs, the flight
+    from its takeoffs, the landing from those touchdowns. ``scale_max`` 0 copies NOMINAL."""
+    import dataclasses
+
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from pipeline.config import PHASES, load_params
+    from pipeline.experts.train import train_robust_chain
+
+    p = load_params(params)
+    if profile is not None:
+        p = dataclasses.replace(p, profile=profile)
+        p.profile_value(0, 0)  # an unknown profile: one clear error before any work
+    with Progress(
+        TextColumn("[bold]{task.description}[/]"),
+        BarColumn(),
+        TextColumn("{task.completed:,.0f}/{task.total:,.0f} steps"),
+        TextColumn("{task.fields[info]}"),
+        TimeElapsedColumn(),
+        console=console,
+    ) as bar:
+        tasks = {ph: bar.add_task(f"robust {ph}", total=p.robust_budget(ph) or 1, info="") for ph in PHASES}
+
+        def progress(phase: str):
+            def show(steps: int, row: dict) -> None:
+                info = f"R {row['reward_mean']:.3f} succ {row['success_rate']:.2f} {row['sps']:,.0f} sps"
+                bar.update(tasks[phase], completed=steps, info=info)
+
+            return show
+
+        metas = train_robust_chain(
+            p, nominal, out, seed=p.seed if seed is None else seed, resume=resume, progress=progress
+        )
+    for ph, m in metas.items():
+        console.print(f"{ph}: {m['timesteps']:,} steps -> {out / ph}")
 
 
 @app.command("eval-expert")

@@ -11,7 +11,10 @@ rather than deep inside a training run.
 
 from pipeline.config.load import DEFAULT_PARAMS, load_params, load_raw, parse_params
 from pipeline.config.names import (
+    CHAIN_DIR,
+    CORRECTOR_WINDOWS,
     CYCLE_SECONDS,
+    EXPERTS_DIR,
     PHASE_IDS,
     PHASE_NAMES,
     PHASES,
@@ -99,6 +102,9 @@ __all__ = [
     "SuccessConfig",
     "SweepConfig",
     "TRANSITIONS",
+    "CORRECTOR_WINDOWS",
+    "CHAIN_DIR",
+    "EXPERTS_DIR",
     "VARIANTS",
     "TRANSITION_PHASES",
     "Targets",

@@ -12,9 +12,16 @@ PHASE_NAMES: dict[int, str] = {i: n for n, i in PHASE_IDS.items()}
 #: the transitions, named by the phases they join (3 -> 1 landing to push-off, 1 -> 2, 2 -> 3)
 TRANSITIONS: tuple[str, ...] = ("t31", "t12", "t23")
 TRANSITION_PHASES: dict[str, tuple[int, int]] = {"t31": (3, 1), "t12": (1, 2), "t23": (2, 3)}
+#: the windows a corrector can act in: the cycle start's t31 window (``transitions.start_window``;
+#: no expert hands over there) and each transition's window after its switch
+CORRECTOR_WINDOWS: tuple[str, ...] = ("start", *TRANSITIONS)
 #: the controllers the evaluation compares: hard switching, the search teacher as the controller,
 #: and the BC and RL correctors
 VARIANTS: tuple[str, ...] = ("hard", "teacher", "bc", "rl")
+#: the folders of the experts: the nominal chain (DVC stages train_*) and the robust chain made from it
+#: by ``jump train-robust`` (:func:`pipeline.experts.train.train_robust_chain`)
+EXPERTS_DIR = "models/experts"
+CHAIN_DIR = "models/chain"
 #: one jump cycle 1 -> 2 -> 3 -> 1 in the evaluation, s (a cycle takes ~1.4 s): the time a start
 #: bank and the matrix give each cycle
 CYCLE_SECONDS = 6.0

@@ -8,7 +8,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from pipeline.config.names import VARIANTS, check_phase
+from pipeline.config.names import CORRECTOR_WINDOWS, VARIANTS, check_phase
 from pipeline.errors import ConfigError
 
 
@@ -302,15 +302,25 @@ class RepeatConfig:
 
 @dataclass(frozen=True)
 class RobustConfig:
-    """Robust experts (issue 20; extension): the push-off trains from crouches with Table 2 errors x
-    U(0, ``scale_max``) (``pipeline.task.disturbance``), so the flight's bank holds the takeoffs of
-    disturbed starts and the landing's the touchdowns of those flights. 0: the paper's nominal chain."""
+    """Robust experts (issue 20; extension): Table 2 errors x U(0, ``scale_max``) on the push-off's
+    crouches (``pipeline.task.disturbance``). In ``dvc repro`` the nominal legs train on them from the
+    start. ``jump train-robust`` (``pipeline.experts.train.train_robust_chain`` -> ``models/chain``) is
+    the curriculum: PPO goes on from each nominal expert for ``timesteps_<profile>`` more steps, the
+    push-off from those crouches and the chain's 3 -> 1 hand-overs, the flight from that push-off's
+    takeoffs, the landing from those flights' touchdowns. ``scale_max`` 0: the paper's nominal chain."""
 
     scale_max: float = 0.0
+    timesteps_smoke: PhaseBudget = PhaseBudget(pushoff=6400, flight=6400, landing=6400)
+    timesteps_full: PhaseBudget = PhaseBudget(pushoff=1_500_000, flight=2_000_000, landing=4_000_000)
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:
             raise ConfigError(f"params.yaml: 'robust.scale_max' must be >= 0, got {self.scale_max}")
+        for prof in ("smoke", "full"):
+            for ph in ("pushoff", "flight", "landing"):
+                n = getattr(getattr(self, f"timesteps_{prof}"), ph)
+                if n <= 0:
+                    raise ConfigError(f"params.yaml: 'robust.timesteps_{prof}.{ph}' must be > 0, got {n}")
 
 
 @dataclass(frozen=True)
@@ -437,6 +447,18 @@ class CorrectorConfig:
     net: CorrectorNetConfig
     bc: BCConfig
     rl: RLConfig
+    #: the windows the corrector acts in (:data:`pipeline.config.CORRECTOR_WINDOWS`; extension): BC
+    #: learns from those windows' frames only, PPO trains with its action applied in them only, and the
+    #: trained corrector keeps the list (its meta), so it is evaluated where it was trained
+    windows: tuple[str, ...] = CORRECTOR_WINDOWS
+
+    def __post_init__(self) -> None:
+        bad = [w for w in self.windows if w not in CORRECTOR_WINDOWS]
+        if bad or not self.windows or len(set(self.windows)) != len(self.windows):
+            raise ConfigError(
+                "params.yaml: 'corrector.windows' must be distinct names among "
+                f"{', '.join(CORRECTOR_WINDOWS)}, got {list(self.windows)}"
+            )
 
 
 @dataclass(frozen=True)
@@ -556,6 +578,14 @@ class Params:
         if prof not in ("smoke", "full"):
             raise ConfigError(f"unknown profile {prof!r}; expected smoke or full")
         return ft.timesteps_smoke if prof == "smoke" else ft.timesteps_full
+
+    def robust_budget(self, phase: str, profile: str | None = None) -> int:
+        """Timesteps of ``phase``'s leg of the robust chain (0: none), see :class:`RobustConfig`."""
+        check_phase(phase)
+        if self.robust is None or self.robust.scale_max <= 0:
+            return 0
+        smoke = self.profile_value(1, 0, profile) == 1
+        return getattr(self.robust.timesteps_smoke if smoke else self.robust.timesteps_full, phase)
 
     def repeat_budget(self, profile: str | None = None) -> int:
         """Timesteps of the push-off's repeat leg (0: none), see :class:`RepeatConfig`."""

@@ -4,7 +4,9 @@ acting in N simulations through jump cycles 1 -> 2 -> 3 -> 1 -> ...
 Per control step, for every env: the selected expert pi_n acts (a_select, Eq. 7); inside a transition
 window the outgoing expert acts too (a_out) and a_diff = a_out - a_select (the paper's a^1 - a^2);
 a corrector, when given and only inside windows, adds a_trans; the final action is
-clip(a_select + a_trans, -1, 1). Without a corrector this is hard switching.
+clip(a_select + a_trans, -1, 1). Without a corrector this is hard switching. The windows a corrector
+acts in are its ``windows`` (``corrector.windows``, default every one): the cycle start's t31 window
+``start`` and the windows ``t31``, ``t12``, ``t23`` after each switch.
 
 The teacher for behaviour cloning (SPEC section 5) is a short ramp from the outgoing to the incoming
 expert right after each switch: label = (1 - k / R_t) a_diff at the k-th window step (k = 1, 2, ...)
@@ -20,13 +22,13 @@ corrector's inputs) then :meth:`ComposedController.apply` (the correction, the p
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from pipeline.config import TRANSITION_PHASES, TRANSITIONS, Params
+from pipeline.config import CORRECTOR_WINDOWS, TRANSITION_PHASES, TRANSITIONS, Params
 from pipeline.errors import JumpError
 from pipeline.robot import state as S
 from pipeline.sim.batch import RobotBatch
@@ -74,6 +76,7 @@ class Observation:
     active: np.ndarray
     idx: np.ndarray
     inp: CorrectorInput
+    correct: np.ndarray  # (N,) bool: the active window is one the corrector acts in (idx are these)
 
 
 @dataclass
@@ -120,6 +123,9 @@ class ComposedController:
         seed: seed of the start states (env i's k-th start: default_rng([seed, i, k])).
         disturbance: the start states' disturbance (:class:`pipeline.task.disturbance.Disturbance`;
             a scale range draws the factor per start from the start's own generator).
+        corrector_windows: the windows a corrector acts in (names of
+            :data:`pipeline.config.CORRECTOR_WINDOWS`); default the corrector's own ``windows``
+            attribute (a trained corrector's meta), else every window.
     """
 
     def __init__(
@@ -131,8 +137,17 @@ class ComposedController:
         corrector: Corrector | None = None,
         seed: int = 0,
         disturbance: Disturbance = NOMINAL,
+        corrector_windows: Sequence[str] | None = None,
     ) -> None:
         self.disturbance = disturbance
+        wins = corrector_windows if corrector_windows is not None else getattr(corrector, "windows", None)
+        self.corrector_windows = tuple(CORRECTOR_WINDOWS if wins is None else wins)
+        bad = [w for w in self.corrector_windows if w not in CORRECTOR_WINDOWS]
+        if bad:
+            raise JumpError(f"unknown corrector window {bad[0]!r}; expected {', '.join(CORRECTOR_WINDOWS)}")
+        #: per transition index: the corrector acts in its window after a switch / in the start's
+        self._acts = np.array([t in self.corrector_windows for t in TRANSITIONS])
+        self._acts_start = "start" in self.corrector_windows
         ramp = params.corrector.teacher.ramp_steps
         self.ramp_steps = np.array([int(ramp[t]) for t in TRANSITIONS])
         self.experts = experts
@@ -233,6 +248,13 @@ class ComposedController:
         act = np.argmin(steps, axis=1)
         return np.where((self.win_step >= 0).any(axis=1), act, -1)
 
+    def corrects(self, active: np.ndarray) -> np.ndarray:
+        """(N,) bool: the active window (:meth:`active_window`) is one the corrector acts in."""
+        t = np.maximum(active, 0)
+        start = self.start_window(t)
+        ok = np.where(start, self._acts_start, self._acts[t])
+        return (active >= 0) & ok
+
     def teacher_correction(self, a_diff: np.ndarray, win_open: np.ndarray) -> np.ndarray:
         """The BC label of each open window, (N, 3, 6): (1 - k / R_t) a_diff at the k-th window step
         while k < R_t (the ramp of transition t), else 0."""
@@ -264,7 +286,8 @@ class ComposedController:
         a_diff = np.where(win_open[..., None], a_out - a_in, 0.0)
         teacher = self.teacher_correction(a_diff, win_open)
         active = self.active_window()
-        idx = np.flatnonzero(active >= 0)
+        correct = self.corrects(active)
+        idx = np.flatnonzero(correct)
         t = active[idx]
         inp = CorrectorInput(
             a_diff=a_diff[idx, t],
@@ -278,7 +301,7 @@ class ComposedController:
             env=idx,
             start=self.start_window(t, idx),
         )
-        return Observation(a_sel, win_open, a_out, a_in, a_diff, teacher, active, idx, inp)
+        return Observation(a_sel, win_open, a_out, a_in, a_diff, teacher, active, idx, inp, correct)
 
     def step(self) -> StepRecord:
         """One control step of all N envs with the controller's own corrector (if any)."""
@@ -289,14 +312,15 @@ class ComposedController:
         return self.apply(obs, a_trans)
 
     def apply(self, obs: Observation, a_trans: np.ndarray) -> StepRecord:
-        """Act ``a_select + a_trans`` (N, 6; a_trans is zeroed outside the windows), clipped, for one
-        control step; then the manager switches phases. Dead envs are held with zero torque."""
+        """Act ``a_select + a_trans`` (N, 6; a_trans is zeroed outside the windows the corrector acts
+        in), clipped, for one control step; then the manager switches phases. Dead envs are held with
+        zero torque."""
         from pipeline.task.rewards import reward_terms, total_reward
 
         s = self.state
         n = self.n
         a_sel = obs.a_select
-        a_trans = np.where((obs.active >= 0)[:, None], a_trans, 0.0)
+        a_trans = np.where(obs.correct[:, None], a_trans, 0.0)
         a_fin = np.clip(a_sel + a_trans, -1.0, 1.0)
         a_fin[~self.alive] = 0.0
         if not np.isfinite(a_fin).all():  # NaN passes np.clip; MuJoCo would only warn

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from pipeline.config import TRANSITIONS, Params
+from pipeline.config import CORRECTOR_WINDOWS, TRANSITIONS, Params
 from pipeline.corrector.env import CorrectorEnv
 from pipeline.corrector.net import action_mean, make_corrector_ppo
 from pipeline.corrector.obs import corrector_obs
@@ -44,8 +44,12 @@ BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRA
 
 
 def corrector_meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
+    """The meta of a corrector folder. ``windows`` (where it acts) only when not every window: the
+    correctors trained before ``corrector.windows`` keep their meta."""
     net = params.corrector.net
+    wins = params.corrector.windows
     return {
+        **({"windows": list(wins)} if tuple(wins) != CORRECTOR_WINDOWS else {}),
         "stage": stage,
         "sb3_algo": "PPO",
         "seed": seed,
@@ -136,7 +140,11 @@ def train_bc(
     torch.set_num_threads(1)
     t0 = time.perf_counter()
     cfg = params.corrector.bc
-    frames = load_frames([Path(r) for r in roots], params)
+    windows = params.corrector.windows  # BC learns where the corrector acts (dataset t31: the hand-overs)
+    roots = [Path(r) for r in roots if Path(r).name in windows]
+    if not roots:
+        raise JumpError(f"BC: no dataset of the corrector's windows ({', '.join(windows)})")
+    frames = load_frames(roots, params)
     train_m, val_m = split_by_episode(frames, cfg.val_fraction, seed)
     xs = np.concatenate([f["x"][train_m[t]] for t, f in frames.items()])
     ys = np.concatenate([f["y"][train_m[t]] for t, f in frames.items()])

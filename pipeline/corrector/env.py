@@ -9,7 +9,8 @@ until the t31 window after the last cycle's 3 -> 1 switch has run (success), a f
 ``cycles x corrector.rl.max_steps``. The evaluation's success rule over K cycles, exactly.
 
 Per step, for env i: observation = :func:`pipeline.corrector.corrector_obs` of the active window
-(outside a window: a_diff, s_switch and the extras zero, and the action has no effect);
+(outside a window, or in one ``corrector.windows`` leaves out: a_diff, s_switch and the extras zero,
+and the action has no effect);
 ``a_trans = max_correction * clip(action, -1, 1)``; reward (Eq. 8-9)::
 
     R_trans = R_phase + w * R_imitation,   R_imitation = exp(-sum_i (a_select,i - a_final,i)^2)
@@ -63,7 +64,14 @@ class CorrectorEnv(SingleObjectVecEnv):
         self.params = params
         self.net = params.corrector.net
         self.rl = params.corrector.rl
-        self.ctl = ComposedController(experts, params, num_envs=num_envs, seed=seed, disturbance=disturbance)
+        self.ctl = ComposedController(
+            experts,
+            params,
+            num_envs=num_envs,
+            seed=seed,
+            disturbance=disturbance,
+            corrector_windows=params.corrector.windows,
+        )
         d = obs_dim(self.net.extra_inputs)
         super().__init__(num_envs, spaces.Box(-np.inf, np.inf, shape=(d,), dtype=np.float32), ACT_SPACE)
         self._actions: np.ndarray | None = None
@@ -91,7 +99,7 @@ class CorrectorEnv(SingleObjectVecEnv):
             self.ctl.window_steps[t],
             extra_inputs=self.net.extra_inputs,
             heading_frame=self.net.heading_frame,
-            in_window=o.active >= 0,
+            in_window=o.correct,
         )
         return rows
 
@@ -109,7 +117,7 @@ class CorrectorEnv(SingleObjectVecEnv):
         assert self._obs is not None and self._actions is not None
         ctl = self.ctl
         a_trans = self.net.max_correction * np.clip(self._actions, -1.0, 1.0)
-        in_win = self._obs.active >= 0
+        in_win = self._obs.correct
         rec = ctl.apply(self._obs, a_trans)
         self.steps += 1
         imitation = np.exp(-np.sum((rec.a_select - rec.a_final) ** 2, axis=1))

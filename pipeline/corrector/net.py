@@ -33,7 +33,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
-from pipeline.config import CorrectorNetConfig, Params
+from pipeline.config import CORRECTOR_WINDOWS, CorrectorNetConfig, Params
 from pipeline.control.composed import CorrectorInput
 from pipeline.corrector.obs import TRANS_DIM, obs_dim, obs_from_input
 from pipeline.errors import JumpError
@@ -112,6 +112,8 @@ class NetworkCorrector:
         self.max_correction = float(meta["max_correction"])
         self.extra_inputs = bool(meta["extra_inputs"])
         self.heading_frame = bool(meta.get("heading_frame", False))  # correctors before it: world frame
+        #: the windows it acts in (``corrector.windows`` when trained; before it: every window)
+        self.windows: tuple[str, ...] = tuple(meta.get("windows", CORRECTOR_WINDOWS))
 
     def __call__(self, inp: CorrectorInput) -> np.ndarray:
         x = torch.as_tensor(obs_from_input(inp, self.extra_inputs, heading_frame=self.heading_frame))

@@ -28,7 +28,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
-from pipeline.config import Params, check_phase
+from pipeline.config import PHASES, Params, check_phase
 from pipeline.envs.bank import PREVIOUS_PHASE
 from pipeline.envs.phase_env import BatchedJumpEnv
 from pipeline.errors import JumpError
@@ -79,9 +79,9 @@ _HASH_OPTIONAL = {
 }
 
 
-def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
+def params_hash(params: Params, phase: str, *, repeat: bool = False, robust_leg: bool = False) -> str:
     """Short hash of everything that defines an expert: env, its phase, PPO settings (and, for the
-    push-off's repeat leg, ``repeat``)."""
+    push-off's repeat leg, ``repeat``; for a leg of the robust chain, ``robust``)."""
     ph = asdict(params.phase(phase))
     for part, optional in _HASH_OPTIONAL.items():
         d = ph if part is None else ph.get(part)
@@ -103,6 +103,8 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False) -> str:
         spec["race"] = asdict(params.train.race)
     if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
         spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
+    if robust_leg:
+        spec["robust_leg"] = asdict(params.robust) if params.robust is not None else None
     blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -234,13 +236,21 @@ def stale_checkpoint(out_dir: Path, params: Params, phase: str, *, repeat: bool 
     return json.loads(meta.read_text()).get("params_hash") != want
 
 
-def _complete(out_dir: Path, params: Params, phase: str, total_timesteps: int) -> bool:
+def _complete(
+    out_dir: Path,
+    params: Params,
+    phase: str,
+    total_timesteps: int,
+    *,
+    repeat: bool = False,
+    robust_leg: bool = False,
+) -> bool:
     """``out_dir`` holds a finished expert of these params with at least ``total_timesteps``."""
     meta = out_dir / "meta.json"
     if not (out_dir / "model.zip").exists() or not meta.exists():
         return False
     m = json.loads(meta.read_text())
-    same = m.get("params_hash") == params_hash(params, phase)
+    same = m.get("params_hash") == params_hash(params, phase, repeat=repeat, robust_leg=robust_leg)
     return same and int(m.get("timesteps", 0)) >= total_timesteps
 
 
@@ -334,7 +344,7 @@ def train_expert(
         done = int(json.loads((src / "meta.json").read_text())["timesteps"])
         total = done + total_timesteps + finetune_timesteps
         if progress is not None:  # this run's steps, not the warm-start expert's counter
-            args = (resume, num_envs, lambda steps, row: progress(steps - done, row), bank)
+            args = (resume, num_envs, _offset_progress(progress, done), bank)
         return _train_leg(phase, params.finetune_leg(phase), out_dir, total, seed, *args, src, val_bank=val)
     if finetune_timesteps == 0 or params.phase(phase).finetune is None:
         return _train_leg(phase, params, out_dir, total_timesteps, seed, *args, None, val_bank=val)
@@ -438,13 +448,15 @@ def _train_leg(
     init_from: Path | None,
     *,
     repeat: bool = False,
+    robust_leg: bool = False,
     val_bank: np.ndarray | None = None,
     extra_meta: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
     counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``);
-    ``extra_meta``: more keys for the expert's meta (a race's record)."""
+    ``robust_leg``: a leg of the robust chain (its hash names ``robust``); ``extra_meta``: more keys
+    for the expert's meta (a race's record)."""
     configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -452,7 +464,7 @@ def _train_leg(
     meta = {
         "phase": phase,
         "seed": seed,
-        "params_hash": params_hash(params, phase, repeat=repeat),
+        "params_hash": params_hash(params, phase, repeat=repeat, robust_leg=robust_leg),
         "total_timesteps": total_timesteps,
         "sb3_algo": "PPO",
         "num_envs": num_envs or params.env.num_envs,
@@ -519,3 +531,103 @@ def _train_leg(
 
     finish_run(out_dir, write)  # the finished expert: files replaced whole, the checkpoint dropped
     return {**meta, "wall_s": round(wall, 2)}
+
+
+#: the env seed of each robust leg is ``seed + ROBUST_SEED_OFFSET[phase]``: streams no other leg draws
+#: (base ``seed``, fine-tune ``seed + 1``, repeat ``seed + 2``, race winners ``s + 3``)
+ROBUST_SEED_OFFSET = {"pushoff": 4, "flight": 5, "landing": 6}
+
+
+def copy_expert(src: Path, dst: Path) -> None:
+    """Copy the finished expert in ``src`` (every file: model, normalisation, meta, curve, start bank,
+    its ``base/`` and ``race/`` records) into ``dst``, replacing what was there; never a checkpoint."""
+    if not (src / "model.zip").is_file():
+        raise JumpError(f"no trained expert at {src} (model.zip missing)")
+    tmp = dst.with_name(dst.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    shutil.copytree(src, tmp, ignore=shutil.ignore_patterns("checkpoint"))
+    shutil.rmtree(dst, ignore_errors=True)
+    tmp.rename(dst)  # whole or not at all: a crash leaves the old folder or the new one
+
+
+def _offset_progress(progress: Any, done: int) -> Any:
+    """``progress`` fed this leg's steps, not the counter of the expert it goes on from."""
+    return lambda steps, row: progress(steps - done, row)
+
+
+def train_robust_chain(
+    params: Params,
+    nominal: Path,
+    out_dir: Path,
+    *,
+    seed: int = 0,
+    resume: bool = False,
+    num_envs: int | None = None,
+    progress: Any = None,
+) -> dict[str, dict[str, Any]]:
+    """The robust chain (``params.robust``; issue 20) as a curriculum on the nominal chain in
+    ``nominal`` (its ``pushoff/``, ``flight/``, ``landing/``), written to ``out_dir/<phase>``.
+
+    With ``robust.scale_max`` > 0, PPO goes on from each nominal expert in chain order for
+    ``robust.timesteps_<profile>`` more steps, each leg keeping its best on validation
+    (``train.select``) like the nominal one:
+
+    - push-off (its fine-tune settings): a ``repeat.chain_fraction`` share of its starts the nominal
+      chain's 3 -> 1 hand-overs, the rest its crouches with Table 2 errors x U(0, ``scale_max``);
+    - flight: from that push-off's takeoffs of those disturbed crouches;
+    - landing: from those flights' touchdowns.
+
+    Trained from scratch on the wide starts the landing never learned to settle (docs/experiments.md
+    2026-12-18); going on from the nominal chain it keeps its nominal skill. With ``scale_max`` 0
+    the nominal experts are copied (:func:`copy_expert`): the paper's chain. ``progress(phase)``, when
+    given, returns the progress callback of that leg. Returns each phase's meta."""
+    nominal, out_dir = Path(nominal), Path(out_dir)
+    rob = params.robust
+    if rob is None or rob.scale_max <= 0:
+        for phase in PHASES:
+            copy_expert(nominal / phase, out_dir / phase)
+        return {ph: json.loads((out_dir / ph / "meta.json").read_text()) for ph in PHASES}
+    if params.repeat is None:
+        raise JumpError("params.yaml has no 'repeat' block: the robust push-off keeps the 3 -> 1 hand-overs")
+    for phase in PHASES:
+        if not (nominal / phase / "model.zip").is_file():
+            raise JumpError(f"the robust chain goes on from the nominal one: no {phase} expert in {nominal}")
+    metas: dict[str, dict[str, Any]] = {}
+    for phase in PHASES:
+        src, dst = nominal / phase, out_dir / phase
+        done = int(json.loads((src / "meta.json").read_text())["timesteps"])
+        total = done + params.robust_budget(phase)
+        leg = params.finetune_leg(phase)
+        if resume and _complete(dst, leg, phase, total, repeat=phase == "pushoff", robust_leg=True):
+            metas[phase] = json.loads((dst / "meta.json").read_text())
+            continue
+        want = params_hash(leg, phase, repeat=phase == "pushoff", robust_leg=True)
+        ck = dst / "checkpoint" / "meta.json"
+        if ck.exists() and json.loads(ck.read_text()).get("params_hash") != want:
+            shutil.rmtree(dst / "checkpoint")  # made with other params: start the leg again
+        if phase == "pushoff":
+            made = make_chain_bank(params, src, nominal / "flight", nominal / "landing")
+            bank, val = made.states, None
+        else:
+            made = make_bank(phase, params, out_dir / PREVIOUS_PHASE[phase])
+            bank = made.states
+            val = made.chain_states if made.chain_states is not None else made.states
+        made.save(dst)
+        cb = _offset_progress(progress(phase), done) if progress is not None else None
+        metas[phase] = _train_leg(
+            phase,
+            leg,
+            dst,
+            total,
+            seed + ROBUST_SEED_OFFSET[phase],
+            resume,
+            num_envs,
+            cb,
+            bank,
+            src,
+            repeat=phase == "pushoff",
+            robust_leg=True,
+            val_bank=val,
+            extra_meta={"robust_from": str(src)},
+        )
+    return metas
