@@ -7,8 +7,8 @@ profile's stages are up to date except for the hashes of their code: this rewrit
 of the committed lock, the md5 (and size, nfiles) of every dep that is a git-tracked code path
 (`pipeline/...`, `stages/...`), taken from the smoke lock, which DVC computed over the same files.
 Outs are left alone. With PARAMS (the full profile's params.yaml), each stage's recorded params
-values are read again from it: for a knob added with a neutral value (the same smoke proof), that is
-the only change. Together, what `dvc commit -f` records, on that proof."""
+values are read again from it, for the keys its dvc.yaml entry lists: for a knob added with a neutral
+value (the same smoke proof), that is the only change. Together, what `dvc commit -f` records, on that proof."""
 
 import copy
 import sys
@@ -37,11 +37,16 @@ if len(sys.argv) > 3:
             v = v[part]
         return v
 
-    for st in lock["stages"].values():
-        for vals in st.get("params", {}).values():
-            for key in vals:
-                if vals[key] != at(key):
-                    vals[key] = copy.deepcopy(at(key))
-                    changed += 1
+    # the params each stage lists in dvc.yaml (a knob added to a stage's list is recorded too), read
+    # again from PARAMS, keys sorted as DVC writes them
+    dvc_yaml = yaml.safe_load((path.parent / "dvc.yaml").read_text())["stages"]
+    for name, st in lock["stages"].items():
+        keys = [k for k in dvc_yaml[name].get("params", []) if isinstance(k, str)]
+        if not keys:
+            continue
+        vals = {k: copy.deepcopy(at(k)) for k in sorted(keys)}
+        if st.get("params", {}).get("params.yaml") != vals:
+            st.setdefault("params", {})["params.yaml"] = vals
+            changed += 1
 path.write_text(yaml.safe_dump(lock, sort_keys=False))
 print(f"{changed} code-dep fields updated in {path}")
