@@ -215,9 +215,9 @@ repeat:
 #   scratch: the landing lost its nominal skill, settles 0.71 against 0.90);
 # - `jump train-robust` (the curriculum; not a DVC stage yet): PPO goes on from each nominal expert of
 #   models/experts for timesteps_<profile> more steps in chain order: the push-off from those disturbed
-#   crouches and (a repeat.chain_fraction share) the chain's 3 -> 1 hand-overs, the flight from its
-#   takeoffs, the landing from those touchdowns -> models/chain. 1.5: hard switching under Table 2
-#   0.365 -> 0.48 (docs/experiments.md 2026-12-18, sessions 31 and 32).
+#   crouches, the flight from its takeoffs, the landing from those touchdowns -> models/chain. 1.5: hard
+#   switching under Table 2 0.365 -> 0.51, five jumps 0.84-0.90 (docs/experiments.md 2026-12-18,
+#   sessions 31 and 32).
 # 0: the paper's nominal chain.
 robust:
   scale_max: 0.0

@@ -131,8 +131,8 @@ def train_robust_cmd(
     params: Path = PARAMS_OPT,
 ) -> None:
     """The robust chain (params ``robust``): PPO goes on from each NOMINAL expert in chain order, the
-    push-off from Table 2 x U(0, scale_max) crouches and the chain's 3 -> 1 hand-overs, the flight
-    from its takeoffs, the landing from those touchdowns. ``scale_max`` 0 copies NOMINAL."""
+    push-off from Table 2 x U(0, scale_max) crouches, the flight from its takeoffs, the landing from
+    those touchdowns. ``scale_max`` 0 copies NOMINAL."""
     import dataclasses
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn

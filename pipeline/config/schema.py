@@ -306,8 +306,8 @@ class RobustConfig:
     crouches (``pipeline.task.disturbance``). In ``dvc repro`` the nominal legs train on them from the
     start. ``jump train-robust`` (``pipeline.experts.train.train_robust_chain`` -> ``models/chain``) is
     the curriculum: PPO goes on from each nominal expert for ``timesteps_<profile>`` more steps, the
-    push-off from those crouches and the chain's 3 -> 1 hand-overs, the flight from that push-off's
-    takeoffs, the landing from those flights' touchdowns. ``scale_max`` 0: the paper's nominal chain."""
+    push-off from those crouches, the flight from that push-off's takeoffs, the landing from those
+    flights' touchdowns. ``scale_max`` 0: the paper's nominal chain."""
 
     scale_max: float = 0.0
     timesteps_smoke: PhaseBudget = PhaseBudget(pushoff=6400, flight=6400, landing=6400)

@@ -572,8 +572,10 @@ def train_robust_chain(
     ``robust.timesteps_<profile>`` more steps, each leg keeping its best on validation
     (``train.select``) like the nominal one:
 
-    - push-off (its fine-tune settings): a ``repeat.chain_fraction`` share of its starts the nominal
-      chain's 3 -> 1 hand-overs, the rest its crouches with Table 2 errors x U(0, ``scale_max``);
+    - push-off (its fine-tune settings): from its crouches with Table 2 errors x U(0, ``scale_max``)
+      only. With a ``repeat.chain_fraction`` share of the *nominal* chain's 3 -> 1 hand-overs in the
+      mix, hard switching lost the later jumps (five jumps 0.58-0.62 against 0.84-0.90; those are
+      not the hand-overs of this chain's landing; docs/experiments.md 2026-12-18 session 32);
     - flight: from that push-off's takeoffs of those disturbed crouches;
     - landing: from those flights' touchdowns.
 
@@ -587,8 +589,6 @@ def train_robust_chain(
         for phase in PHASES:
             copy_expert(nominal / phase, out_dir / phase)
         return {ph: json.loads((out_dir / ph / "meta.json").read_text()) for ph in PHASES}
-    if params.repeat is None:
-        raise JumpError("params.yaml has no 'repeat' block: the robust push-off keeps the 3 -> 1 hand-overs")
     for phase in PHASES:
         if not (nominal / phase / "model.zip").is_file():
             raise JumpError(f"the robust chain goes on from the nominal one: no {phase} expert in {nominal}")
@@ -598,21 +598,19 @@ def train_robust_chain(
         done = int(json.loads((src / "meta.json").read_text())["timesteps"])
         total = done + params.robust_budget(phase)
         leg = params.finetune_leg(phase)
-        if resume and _complete(dst, leg, phase, total, repeat=phase == "pushoff", robust_leg=True):
+        if resume and _complete(dst, leg, phase, total, robust_leg=True):
             metas[phase] = json.loads((dst / "meta.json").read_text())
             continue
-        want = params_hash(leg, phase, repeat=phase == "pushoff", robust_leg=True)
+        want = params_hash(leg, phase, robust_leg=True)
         ck = dst / "checkpoint" / "meta.json"
         if ck.exists() and json.loads(ck.read_text()).get("params_hash") != want:
             shutil.rmtree(dst / "checkpoint")  # made with other params: start the leg again
-        if phase == "pushoff":
-            made = make_chain_bank(params, src, nominal / "flight", nominal / "landing")
-            bank, val = made.states, None
-        else:
+        bank = val = None  # the push-off: its disturbed crouches
+        if phase in PREVIOUS_PHASE:
             made = make_bank(phase, params, out_dir / PREVIOUS_PHASE[phase])
+            made.save(dst)
             bank = made.states
             val = made.chain_states if made.chain_states is not None else made.states
-        made.save(dst)
         cb = _offset_progress(progress(phase), done) if progress is not None else None
         metas[phase] = _train_leg(
             phase,
@@ -625,7 +623,6 @@ def train_robust_chain(
             cb,
             bank,
             src,
-            repeat=phase == "pushoff",
             robust_leg=True,
             val_bank=val,
             extra_meta={"robust_from": str(src)},
