@@ -216,7 +216,7 @@ repeat:
 # - `jump train-robust` (the curriculum; not a DVC stage yet): PPO goes on from each nominal expert of
 #   models/experts for timesteps_<profile> more steps in chain order: the push-off from those disturbed
 #   crouches, the flight from its takeoffs, the landing from those touchdowns -> models/chain. 1.5: hard
-#   switching under Table 2 0.365 -> 0.51, five jumps 0.84-0.90 (docs/experiments.md 2026-12-18,
+#   switching under Table 2 0.365 -> 0.51, five jumps 0.95-0.96 (docs/experiments.md 2026-12-18,
 #   sessions 31 and 32).
 # 0: the paper's nominal chain.
 robust:
