@@ -71,7 +71,6 @@ stages:
       - pipeline/task
       - stages/train_expert.py
     params:
-      - robust
       - disturbance
       - seed
       - profile
@@ -106,7 +105,6 @@ stages:
       - stages/train_expert.py
       - models/experts/pushoff_crouch
     params:
-      - robust
       - disturbance
       - seed
       - profile
@@ -180,7 +178,6 @@ stages:
       - models/experts/flight
       - models/experts/landing
     params:
-      - robust
       - disturbance
       - seed
       - profile
@@ -193,6 +190,54 @@ stages:
       - models/experts/pushoff
     plots:
       - reports/curves/pushoff.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+
+  train_robust:
+    cmd: python -m stages.train_robust
+    deps:
+      - pipeline/__init__.py
+      - pipeline/assets/onelegjump.xml
+      - pipeline/config
+      - pipeline/control
+      - pipeline/envs
+      - pipeline/errors.py
+      - pipeline/experts
+      - pipeline/io
+      - pipeline/robot
+      - pipeline/sim
+      - pipeline/task
+      - stages/__init__.py
+      - stages/train_expert.py
+      - stages/train_robust.py
+      - models/experts/pushoff
+      - models/experts/flight
+      - models/experts/landing
+    params:
+      - robust
+      - disturbance
+      - seed
+      - profile
+      - env
+      - phases
+      - train
+      - transitions
+      - repeat
+    outs:
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
+    plots:
+      - reports/curves/chain_pushoff.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+      - reports/curves/chain_flight.csv:
+          cache: false
+          x: timesteps
+          y: reward_norm
+      - reports/curves/chain_landing.csv:
           cache: false
           x: timesteps
           y: reward_norm
@@ -211,9 +256,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/eval_experts.py
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
     params:
       - robust
       - disturbance
@@ -241,9 +286,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/harvest.py
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
     params:
       - seed
       - profile
@@ -270,9 +315,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/search_teacher.py
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
     params:
       - profile
       - env
@@ -304,9 +349,9 @@ stages:
       - stages/train_corrector_bc.py
       - data/transitions
       - data/search
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
     params:
       - seed
       - profile
@@ -343,9 +388,9 @@ stages:
       - pipeline/task
       - stages/train_corrector_rl.py
       - models/corrector/bc
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
     params:
       - profile
       - env
@@ -378,9 +423,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/evaluate.py
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
       - models/corrector/bc
       - models/corrector/rl
     params:
@@ -447,9 +492,9 @@ stages:
       - pipeline/sim
       - pipeline/task
       - stages/evaluate.py
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
       - models/corrector/bc
       - models/corrector/rl
     params:
@@ -490,9 +535,9 @@ stages:
       - reports/experts.json
       - reports/ablation.json
       - reports/trajectories.npz
-      - models/experts/pushoff
-      - models/experts/flight
-      - models/experts/landing
+      - models/chain/pushoff
+      - models/chain/flight
+      - models/chain/landing
       - models/corrector/bc
       - models/corrector/rl
     params:

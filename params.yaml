@@ -220,7 +220,7 @@ repeat:
 #   sessions 31 and 32).
 # 0: the paper's nominal chain.
 robust:
-  scale_max: 0.0
+  scale_max: 1.5
   timesteps_smoke: {pushoff: 6400, flight: 6400, landing: 6400}
   timesteps_full: {pushoff: 1500000, flight: 2000000, landing: 4000000}
 
@@ -246,7 +246,7 @@ harvest:
 corrector:
   # the windows the corrector acts in (extension): start (the cycle start's t31 window) and the window
   # after each switch, t31 t12 t23. BC learns from those windows' frames, PPO acts in them only.
-  windows: [start, t31, t12, t23]
+  windows: [start, t12, t23]
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
     ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
   search:                 # the start's window: labels found by search on copies of the start

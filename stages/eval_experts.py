@@ -6,14 +6,14 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.config import PHASES, load_params
+from pipeline.config import CHAIN_DIR, PHASES, load_params
 from pipeline.errors import ConfigError
 from pipeline.experts.evaluate import evaluate_expert_seeds, summary
 from pipeline.io import write_json
 
 
 def main(
-    models: str = "models/experts", out: str = "reports/experts.json", params_path: str = "params.yaml"
+    models: str = CHAIN_DIR, out: str = "reports/experts.json", params_path: str = "params.yaml"
 ) -> None:
     params = load_params(params_path)
     ev = params.eval_experts

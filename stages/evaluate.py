@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.config import VARIANTS, load_params
+from pipeline.config import CHAIN_DIR, VARIANTS, load_params
 from pipeline.errors import ConfigError
 from pipeline.evaluation.matrix import cell_line, evaluate_matrix, evaluate_sweep, save_trajectories
 from pipeline.io import write_json
@@ -23,7 +23,7 @@ TRAJECTORIES = "reports/trajectories.npz"
 
 def main(
     kind: str = "matrix",
-    controller: str = "models/experts",
+    controller: str = CHAIN_DIR,
     correctors: str = "models/corrector",
     params_path: str = "params.yaml",
 ) -> None:

@@ -5,12 +5,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.config import load_params
+from pipeline.config import CHAIN_DIR, load_params
 from pipeline.data.harvest import harvest
 
 
 def main(
-    controller: str = "models/experts", out: str = "data/transitions", params_path: str = "params.yaml"
+    controller: str = CHAIN_DIR, out: str = "data/transitions", params_path: str = "params.yaml"
 ) -> None:
     params = load_params(params_path)
     windows = params.profile_value(params.harvest.windows_smoke, params.harvest.windows_full)

@@ -5,12 +5,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.config import load_params
+from pipeline.config import CHAIN_DIR, load_params
 from pipeline.reporting.report import build_report
 
 
 def main(
-    controller: str = "models/experts",
+    controller: str = CHAIN_DIR,
     correctors: str = "models/corrector",
     out: str = "reports",
     params_path: str = "params.yaml",

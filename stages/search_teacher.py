@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from pipeline.config import load_params
+from pipeline.config import CHAIN_DIR, load_params
 from pipeline.corrector.search import search_labels, write_search_dataset
 from pipeline.experts.policy import load_experts
 
@@ -15,7 +15,7 @@ def main(params_path: str = "params.yaml") -> None:
     sc = params.corrector.search
     n = params.profile_value(sc.starts_smoke, sc.starts_full)
     eps, rep = search_labels(
-        load_experts(Path("models/experts")),
+        load_experts(Path(CHAIN_DIR)),
         params,
         starts=n,
         seed=sc.seed,

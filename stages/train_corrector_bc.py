@@ -7,7 +7,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from pipeline.config import load_params
+from pipeline.config import CHAIN_DIR, load_params
 from pipeline.corrector.bc import dataset_roots, train_bc
 from pipeline.experts.policy import load_experts
 
@@ -18,7 +18,7 @@ def main(params_path: str = "params.yaml") -> None:
     out = Path("models/corrector/bc")
     meta = train_bc(
         dataset_roots(Path("data/transitions"), Path("data/search")),
-        load_experts(Path("models/experts")),
+        load_experts(Path(CHAIN_DIR)),
         params,
         out,
         epochs=params.profile_value(bc.epochs_smoke, bc.epochs_full),

@@ -6,7 +6,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from pipeline.config import load_params
+from pipeline.config import CHAIN_DIR, load_params
 from pipeline.corrector.rl import train_rl
 from pipeline.experts.policy import load_experts
 
@@ -28,7 +28,7 @@ def main(params_path: str = "params.yaml") -> None:
     # resumes a killed `dvc repro` from its last checkpoint (the checkpoint's params are the stage's)
     meta = train_rl(
         Path("models/corrector/bc"),
-        load_experts(Path("models/experts")),
+        load_experts(Path(CHAIN_DIR)),
         params,
         out,
         total_timesteps=params.profile_value(rl.timesteps_smoke, rl.timesteps_full),

@@ -38,7 +38,7 @@ def copy_curve(out: Path, name: str) -> None:
 
 
 def main(phase: str, name: str | None = None, params_path: str = "params.yaml") -> None:
-    params = load_params(params_path)
+    params = load_params(params_path).without_robust()  # the nominal chain (robust: stage train_robust)
     name = name or phase
     out = Path("models/experts") / name
     # resume a killed `dvc repro` from its last checkpoint, unless the params changed since

@@ -18,7 +18,7 @@ EXPERTS = Path("models/experts")
 
 
 def main(params_path: str = "params.yaml") -> None:
-    params = load_params(params_path)
+    params = load_params(params_path).without_robust()  # the nominal chain (robust: stage train_robust)
     out = EXPERTS / "pushoff"
     if stale_checkpoint(out, params, "pushoff", repeat=True):
         shutil.rmtree(out / "checkpoint")  # made with other params: start the leg again

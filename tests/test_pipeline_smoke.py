@@ -41,6 +41,7 @@ STAGES = [
     "train_flight",
     "train_landing",
     "train_pushoff",
+    "train_robust",
     "eval_experts",
     "harvest",
     "search_teacher",
@@ -134,11 +135,18 @@ def test_stage_outputs(repro):
     final = json.loads((copy / "models/experts/pushoff/meta.json").read_text())
     assert final["finetune_from_timesteps"] == crouch["timesteps"] < final["timesteps"]
     assert len(np.load(copy / "models/experts/pushoff/start_bank.npz")["states"]) >= 10
+    robust = yaml.safe_load((copy / "params.yaml").read_text())["robust"]
+    for ph in ("pushoff", "flight", "landing"):  # the chain: a robust leg on each nominal expert
+        nominal = json.loads((copy / "models/experts" / ph / "meta.json").read_text())
+        chain = json.loads((copy / "models/chain" / ph / "meta.json").read_text())
+        assert chain["robust_from"] == f"models/experts/{ph}"
+        assert chain["timesteps"] == nominal["timesteps"] + robust["timesteps_smoke"][ph]
     experts = json.loads((copy / "reports/experts.json").read_text())
     assert set(experts) == {"pushoff", "flight", "landing"}
     for r in experts.values():  # each bar on every seed set of params eval_experts
         assert r["seeds"] == [1000, 2000] and len(r["success_rate_per_seed"]) == 2
-    assert len(experts["pushoff"]["chain_apex_within_5pct_rate_per_seed"]) == 2  # from 3 -> 1 hand-overs
+    # the robust push-off trained from disturbed crouches only: no 3 -> 1 bank; it carries its figures there
+    assert len(experts["pushoff"]["robust_success_rate_per_seed"]) == 2
     for t in ("t31", "t12", "t23"):
         info = json.loads((copy / "data/transitions" / t / "meta/info.json").read_text())
         assert info["total_episodes"] > 0

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from pipeline.cli import PARAMS_OPT, app, console, user_errors
+from pipeline.config import CHAIN_DIR
 from pipeline.errors import JumpError
 
 corrector_app = typer.Typer(
@@ -15,9 +16,7 @@ corrector_app = typer.Typer(
 )
 app.add_typer(corrector_app, name="train-corrector")
 
-CONTROLLER_OPT = typer.Option(
-    Path("models/experts"), help="Folder with the experts pushoff/, flight/, landing/."
-)
+CONTROLLER_OPT = typer.Option(Path(CHAIN_DIR), help="Folder with the experts pushoff/, flight/, landing/.")
 
 
 def _bar(label: str, total: int, unit: str):

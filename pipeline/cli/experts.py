@@ -204,7 +204,12 @@ def eval_expert_cmd(
 @app.command("release-experts")
 @user_errors
 def release_experts_cmd(
-    src: Path = typer.Option(Path("models/experts"), help="Trained experts (one folder per phase)."),
+    src: Path = typer.Option(
+        Path(CHAIN_DIR), help="The chain's experts (one folder per phase; DVC stage train_robust)."
+    ),
+    nominal: Path = typer.Option(
+        Path(EXPERTS_DIR), help="The nominal chain's legs: pushoff_crouch/ (the flight's bank source)."
+    ),
     dst: Path = typer.Option(Path("models/release"), help="Release folder (tracked in git)."),
     episodes: int = typer.Option(0, help="Evaluation episodes per phase and seed (0: params eval_experts)."),
     seed: list[int] = typer.Option(
@@ -221,7 +226,7 @@ def release_experts_cmd(
     ev = p.eval_experts
     seeds = seed or (list(ev.seeds) if ev else [1000])
     n = episodes or (ev.episodes if ev else 100)
-    res = release_experts(src, dst, p, episodes=n, seeds=seeds)
+    res = release_experts(src, dst, p, episodes=n, seeds=seeds, extra_src=nominal)
     for r in res.values():
         console.print(summary(r))
     console.print(f"wrote {dst}/MODEL_CARD.md")

@@ -587,6 +587,10 @@ class Params:
         smoke = self.profile_value(1, 0, profile) == 1
         return getattr(self.robust.timesteps_smoke if smoke else self.robust.timesteps_full, phase)
 
+    def without_robust(self) -> Params:
+        """These params with the robust chain off: what the nominal chain's stages train on."""
+        return dataclasses.replace(self, robust=None)
+
     def repeat_budget(self, profile: str | None = None) -> int:
         """Timesteps of the push-off's repeat leg (0: none), see :class:`RepeatConfig`."""
         if self.repeat is None:

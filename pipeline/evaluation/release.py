@@ -66,22 +66,30 @@ EXTRA = ("pushoff_crouch",)
 
 
 def release_experts(
-    src: Path, dst: Path, params: Params, *, episodes: int = 100, seeds: Sequence[int] = (0,)
+    src: Path,
+    dst: Path,
+    params: Params,
+    *,
+    episodes: int = 100,
+    seeds: Sequence[int] = (0,),
+    extra_src: Path | None = None,
 ) -> dict[str, Any]:
-    """Copy ``src/<phase>`` (and ``src/pushoff_crouch`` when there) into ``dst``, judge each expert
-    on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write ``eval.json`` and the card."""
+    """Copy ``src/<phase>`` (and ``extra_src/pushoff_crouch``, default ``src``, when there) into
+    ``dst``, judge each expert on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write
+    ``eval.json`` and the card."""
     for phase in PHASES:
         if not (src / phase / "model.zip").exists():
             raise JumpError(f"no trained expert at {src / phase}")
     dst.mkdir(parents=True, exist_ok=True)
     results: dict[str, Any] = {}
     for name in (*PHASES, *EXTRA):
-        if not (src / name / "model.zip").exists():
+        home = src if name in PHASES else Path(extra_src or src)
+        if not (home / name / "model.zip").exists():
             continue
         (dst / name).mkdir(exist_ok=True)
         for f in FILES:
-            if (src / name / f).exists():
-                shutil.copy(src / name / f, dst / name / f)
+            if (home / name / f).exists():
+                shutil.copy(home / name / f, dst / name / f)
     for phase in PHASES:
         results[phase] = evaluate_expert_seeds(phase, dst / phase, params, episodes=episodes, seeds=seeds)
     (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")

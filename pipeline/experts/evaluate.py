@@ -113,6 +113,9 @@ def evaluate_expert_seeds(
     out["success_rate_per_seed"] = [r["success_rate"] for r in runs]
     if "chain" in runs[0]:
         out["chain_success_rate_per_seed"] = [r["chain"]["success_rate"] for r in runs]
+    if "robust" in runs[0]:  # the push-off on the disturbed crouches it trained on
+        out["robust_success_rate_per_seed"] = [r["robust"]["success_rate"] for r in runs]
+        out["robust_apex_within_5pct_rate_per_seed"] = [r["robust"]["apex_within_5pct_rate"] for r in runs]
     if phase == "pushoff":
         out["apex_within_5pct_rate_per_seed"] = [r["apex_within_5pct_rate"] for r in runs]
         if "chain" in runs[0]:
@@ -132,6 +135,9 @@ def summary(r: dict[str, Any]) -> str:
             line += f", apex within 5 % {fmt(r['apex_within_5pct_rate_per_seed'])}"
         if "chain_apex_within_5pct_rate_per_seed" in r:
             line += f" (from the 3 -> 1 hand-overs {fmt(r['chain_apex_within_5pct_rate_per_seed'])})"
+        if "robust_success_rate_per_seed" in r:
+            line += f"; from the disturbed crouches {fmt(r['robust_success_rate_per_seed'])}"
+            line += f", apex within 5 % {fmt(r['robust_apex_within_5pct_rate_per_seed'])}"
         return line
     chain = f", from the chain's handover {r['chain']['success_rate']:.2f}" if "chain" in r else ""
     return f"{r['phase']}: success {r['success_rate']:.2f}{chain}"
