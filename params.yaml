@@ -314,7 +314,7 @@ evaluate:
 # reports/ablation.json, shown by the report): `variants` of the experts in `controller` (its correctors
 # in controller/corrector/) on the matrix's conditions, seeds and episodes (evaluate).
 ablation:
-  controller: models/release/nominal   # the nominal-trained chain of 2026-12-18 (frozen; the paper's recipe)
+  controller: models/release/nominal   # the nominal chain (models/experts, the paper's recipe) and its corrector
   variants: [hard, rl]
 
 # The disturbance sweep beyond the paper (DVC stage sweep -> reports/sweep.json): each variant at

@@ -27,7 +27,7 @@ def jump(*args, check=True):
 def test_readme_results_are_the_pipelines_own():
     """The README's results block is what the report stage wrote (reports/results.md), and that is
     the table of the committed matrix (reports/metrics.json)."""
-    from pipeline.config import load_params
+    from pipeline.config import CHAIN_DIR, load_params
     from pipeline.reporting.report import results_markdown
 
     written = (ROOT / "reports/results.md").read_text()
@@ -36,7 +36,7 @@ def test_readme_results_are_the_pipelines_own():
     assert written.startswith(results_table(metrics))
     ablation = json.loads((ROOT / "reports/ablation.json").read_text())
     params = load_params(ROOT / "params.yaml")
-    assert results_markdown(Path("models/experts"), metrics, ablation, params) == written
+    assert results_markdown(Path(CHAIN_DIR), metrics, ablation, params) == written
 
 
 def test_update_readme_replaces_only_the_block(tmp_path):
