@@ -93,6 +93,27 @@ def test_release_experts_copies_and_judges_each_phase(params, tmp_path):
         release_experts(tmp_path / "nothing", tmp_path / "x", params)
 
 
+def test_release_experts_takes_the_crouch_push_off_from_the_nominal_chain(params, tmp_path):
+    """``release-experts --src models/chain --nominal models/experts``: the chain's three experts, the
+    nominal ``pushoff_crouch`` beside them, and no file of the previous release left behind (the
+    robust push-off has no 3 -> 1 bank; a stale one would be judged as its own)."""
+    import shutil
+
+    from pipeline.config import PHASES
+    from pipeline.evaluation.release import release_experts
+
+    chain, dst = tmp_path / "chain", tmp_path / "rel"
+    for ph in PHASES:
+        shutil.copytree(RELEASE / ph, chain / ph)
+    (chain / "pushoff" / "start_bank.npz").unlink(missing_ok=True)
+    shutil.copytree(RELEASE / "pushoff", dst / "pushoff")
+    (dst / "pushoff" / "start_bank.npz").write_bytes(b"stale")
+    release_experts(chain, dst, params, episodes=4, seeds=(0,), extra_src=RELEASE)
+    assert not (dst / "pushoff" / "start_bank.npz").exists()
+    assert _md5(dst / "pushoff_crouch" / "model.zip") == _md5(RELEASE / "pushoff_crouch" / "model.zip")
+    assert (dst / "landing" / "start_bank.npz").is_file()
+
+
 def test_release_corrector_copies_both_variants(tmp_path):
     from pipeline.evaluation.release import release_corrector
 

@@ -90,6 +90,8 @@ def release_experts(
         for f in FILES:
             if (home / name / f).exists():
                 shutil.copy(home / name / f, dst / name / f)
+            elif (dst / name / f).exists():
+                (dst / name / f).unlink()  # the previous release's (e.g. a bank this expert has not)
     for phase in PHASES:
         results[phase] = evaluate_expert_seeds(phase, dst / phase, params, episodes=episodes, seeds=seeds)
     (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")
