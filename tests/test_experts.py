@@ -433,7 +433,8 @@ def test_a_robust_pushoff_is_judged_on_the_nominal_crouches(params):
     from tests.conftest import RELEASE
 
     model = RELEASE / "pushoff_crouch"
-    nominal = evaluate_expert("pushoff", model, params, episodes=8, seed=5)
+    off = dataclasses.replace(params, robust=None)  # params.yaml has the robust chain on
+    nominal = evaluate_expert("pushoff", model, off, episodes=8, seed=5)
     robust = dataclasses.replace(params, robust=RobustConfig(scale_max=1.5))
     r = evaluate_expert("pushoff", model, robust, episodes=8, seed=5)
     assert "robust" not in nominal

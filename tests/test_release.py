@@ -1,6 +1,10 @@
-"""The released experts in models/release do their job, judged by the eval command's own code on
-each phase's start distribution (100 episodes, seed 1000: no training seed), against the bars of
-the experts issue (the push-off's apex bar excepted: it is missed, see below)."""
+"""The released experts in models/release (the robust chain, DVC stage ``train_robust``) do their
+job, judged by the eval command's own code on each phase's start distribution (100 episodes, seed
+1000: no training seed). The push-off meets the experts issue's upright bar (not its apex bar, see
+below). The flight and the landing are judged on the robust chain's own hand-overs: takeoffs of
+crouches with Table 2 errors x U(0, 1.5), and those flights' touchdowns, much wider than the nominal
+chain's, where their bars (>= 95 %) are missed; these tests guard what they are (measured
+2026-12-21, docs/experiments.md; the nominal chain, which meets them, is models/release/nominal)."""
 
 import json
 
@@ -24,13 +28,16 @@ def test_release_folder_is_complete():
     for ph in ("pushoff", "flight", "landing"):
         for f in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
             assert (RELEASE / ph / f).exists(), (ph, f)
-        assert (RELEASE / ph / "start_bank.npz").exists()  # push-off: the chain's 3 -> 1 hand-overs
+        # flight and landing: the hand-overs they start from; the robust push-off starts from crouches
+        assert (RELEASE / ph / "start_bank.npz").exists() == (ph != "pushoff"), ph
         meta = json.loads((RELEASE / ph / "meta.json").read_text())
         assert meta["phase"] == ph and meta["timesteps"] > 0
-    # the crouch-trained push-off the flight starts from, and the repeat leg that went on from it
+        # the robust chain: each expert went on from the nominal one (train_robust)
+        assert meta["robust_from"] == f"models/experts/{ph}", ph
+    # the nominal crouch-trained push-off, then its repeat leg (nominal), then the robust leg
     crouch = json.loads((RELEASE / "pushoff_crouch/meta.json").read_text())
     pushoff = json.loads((RELEASE / "pushoff/meta.json").read_text())
-    assert pushoff["finetune_from_timesteps"] == crouch["timesteps"] < pushoff["timesteps"]
+    assert crouch["timesteps"] < pushoff["finetune_from_timesteps"] < pushoff["timesteps"]
     assert "params hash" in (RELEASE / "MODEL_CARD.md").read_text()
 
 
@@ -43,50 +50,61 @@ def test_pushoff_takes_off_upright_towards_the_apex(results):
     assert r["apex_m_std"] <= 0.08
 
 
-def test_pushoff_takes_off_from_the_chains_handovers(results):
-    """From where the later jumps start (the landing's settled states) it takes off upright; the
-    apex there is 2.25 m (the crouched landing; 2.0 m from the older chain's straight knee)."""
-    c = results["pushoff"]["chain"]
-    assert c["success_rate"] >= 0.95
-    assert c["apex_m_mean"] >= 2.15
+def test_pushoff_takes_off_from_the_disturbed_crouches_it_trained_on(results):
+    """The robust leg (``robust.scale_max`` 1.5): from crouches with Table 2 errors x U(0, 1.5) it
+    takes off upright as from the nominal ones (measured 1.00 / 0.97 / 0.99 on seeds 1000 / 2000 /
+    3000), with the apex as close to 2.5 m (2.36 / 2.34 / 2.32 m)."""
+    r = results["pushoff"]["robust"]
+    assert r["success_rate"] >= 0.95
+    assert abs(r["apex_m_mean"] - 2.5) <= 0.08 * 2.5
 
 
-def test_pushoff_takes_off_without_much_angular_momentum(results):
-    """What the fine-tune's takeoff cut is for: the flight starts (takeoffs, plus noise that keeps
-    the angular momentum) carry well under the 0.69 kg m^2/s the push-off without it gave."""
-    assert results["flight"]["start_angmom_xy_mean"] <= 0.55
+def test_flight_starts_from_the_robust_push_offs_takeoffs(results):
+    """The flight's starts are the robust push-off's takeoffs of disturbed crouches (plus noise that
+    keeps the angular momentum): wider than the nominal chain's (angular momentum 0.97 kg m^2/s
+    mean, against 0.48 from nominal crouches); the disturbed crouches themselves start with the CoM
+    further from the foot (0.09 m mean against 0.05 m)."""
+    f, p = results["flight"], results["pushoff"]
+    assert 0.5 <= f["start_angmom_xy_mean"] <= 1.2
+    assert p["robust"]["start_com_foot_m_mean"] > p["start_com_foot_m_mean"]
 
 
 def test_flight_stays_upright_and_lands_foot_first(results):
-    assert results["flight"]["success_rate"] >= 0.95
-
-
-def test_flight_touches_down_with_the_com_over_the_foot(results):
-    """What the landing inherits: a landing that starts with the CoM more than ~0.15 m beside the
-    foot mostly fails (see the issue notes), so the flight expert's touchdowns must not drift."""
+    """From those takeoffs 0.75 / 0.77 / 0.70 (seeds 1000 / 2000 / 3000) keep |roll|, |pitch| < 5 deg
+    and touch down foot first (the bar, 0.95, is the nominal chain's); it touches down in >= 0.98."""
     r = results["flight"]
-    assert r["touchdown_com_foot_m_p90"] <= 0.18
-    assert r["touchdown_com_foot_m_mean"] <= 0.10
+    assert r["success_rate"] >= 0.70 and r["chain"]["success_rate"] >= 0.70
+    assert r["touchdown_rate"] >= 0.97
+
+
+def test_flight_touches_down_with_the_com_near_the_foot(results):
+    """What the landing inherits: a landing that starts with the CoM more than ~0.15 m beside the
+    foot mostly fails (see the issue notes). From the disturbed takeoffs the touchdowns carry
+    0.14 m mean, 0.30 m p90 (the nominal chain: 0.09 / 0.15 m); guard that they do not drift more."""
+    r = results["flight"]
+    assert r["touchdown_com_foot_m_p90"] <= 0.33
+    assert r["touchdown_com_foot_m_mean"] <= 0.16
 
 
 def test_landing_settles_from_the_chains_touchdowns(results):
     """The experts issue's landing bar is >= 95 % settled from the touchdown distribution, i.e. where
     the flight expert brings the robot from the push-off expert's takeoffs (plus the landing's own
-    start noise). The released landing (session 30's `dvc repro`, crouched) settles 0.90 / 0.95 /
-    0.94 on seeds 1000 / 2000 / 3000: the bar is missed on this seed (issue 20); guard what it is.
-    Those touchdowns are closer to the foot than the training starts'."""
+    start noise). From the robust chain's touchdowns (the disturbed takeoffs') the released landing
+    settles 0.66 / 0.63 / 0.54 on seeds 1000 / 2000 / 3000 (the nominal landing from the nominal
+    chain's: 0.90 / 0.95 / 0.94): the bar is missed (issue 20); guard what it is. Those touchdowns
+    are closer to the foot than the training starts'."""
     r = results["landing"]
     c = r["chain"]
-    assert c["settled_rate"] >= 0.88 and c["fall_rate"] <= 0.02
+    assert c["settled_rate"] >= 0.60 and c["fall_rate"] <= 0.16
     assert c["start_com_foot_m_p90"] < r["start_com_foot_m_p90"]
 
 
 @pytest.mark.parametrize("which", ["training", "chain"])
 def test_landing_outcomes_cover_every_episode(results, which):
     """On the wider training starts (touchdowns from the flight's noisy training starts) it settles
-    90 %; guard that, and that the outcome breakdown covers every episode."""
+    0.66 (falls 0.12); guard that, and that the outcome breakdown covers every episode."""
     r = results["landing"] if which == "training" else results["landing"]["chain"]
-    assert r["settled_rate"] >= 0.85 and r["fall_rate"] <= 0.05
+    assert r["settled_rate"] >= 0.60 and r["fall_rate"] <= 0.16
     parts = (
         r["settled_rate"]
         + r["hop_rate"]
@@ -99,7 +117,7 @@ def test_landing_outcomes_cover_every_episode(results, which):
 
 def test_landing_settles_from_touchdowns_over_the_foot(results):
     """Where the landing misses the bar: starts with the CoM beside the foot. From starts with the
-    CoM within ``NEAR_START_M`` of the foot it does settle >= 95 %."""
+    CoM within ``NEAR_START_M`` of the foot it does settle >= 95 % (0.96; 0.32 from the others)."""
     r = results["landing"]
     assert 0.5 <= r["near_start_rate"] <= 1.0
     assert r["settled_rate_near_start"] >= 0.95
