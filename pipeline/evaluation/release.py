@@ -66,22 +66,32 @@ EXTRA = ("pushoff_crouch",)
 
 
 def release_experts(
-    src: Path, dst: Path, params: Params, *, episodes: int = 100, seeds: Sequence[int] = (0,)
+    src: Path,
+    dst: Path,
+    params: Params,
+    *,
+    episodes: int = 100,
+    seeds: Sequence[int] = (0,),
+    extra_src: Path | None = None,
 ) -> dict[str, Any]:
-    """Copy ``src/<phase>`` (and ``src/pushoff_crouch`` when there) into ``dst``, judge each expert
-    on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write ``eval.json`` and the card."""
+    """Copy ``src/<phase>`` (and ``extra_src/pushoff_crouch``, default ``src``, when there) into
+    ``dst``, judge each expert on every seed of ``seeds`` (:func:`evaluate_expert_seeds`) and write
+    ``eval.json`` and the card."""
     for phase in PHASES:
         if not (src / phase / "model.zip").exists():
             raise JumpError(f"no trained expert at {src / phase}")
     dst.mkdir(parents=True, exist_ok=True)
     results: dict[str, Any] = {}
     for name in (*PHASES, *EXTRA):
-        if not (src / name / "model.zip").exists():
+        home = src if name in PHASES else Path(extra_src or src)
+        if not (home / name / "model.zip").exists():
             continue
         (dst / name).mkdir(exist_ok=True)
         for f in FILES:
-            if (src / name / f).exists():
-                shutil.copy(src / name / f, dst / name / f)
+            if (home / name / f).exists():
+                shutil.copy(home / name / f, dst / name / f)
+            elif (dst / name / f).exists():
+                (dst / name / f).unlink()  # the previous release's (e.g. a bank this expert has not)
     for phase in PHASES:
         results[phase] = evaluate_expert_seeds(phase, dst / phase, params, episodes=episodes, seeds=seeds)
     (dst / "eval.json").write_text(json.dumps(results, indent=2) + "\n")
@@ -93,8 +103,11 @@ def release_experts(
         "also `start_bank.npz`, the hand-over states they start from, `pipeline/envs/bank.py`).",
         "Load one with `pipeline.experts.policy.load_expert('models/release/<phase>')`; judge it with",
         "`jump eval-expert <phase> --model models/release/<phase> --episodes 100 --seed 1000`.",
-        "`pushoff_crouch/` is the push-off trained from crouches alone, which the flight starts from;",
-        "`pushoff/` went on from it, also from the chain's 3 -> 1 hand-overs (its `start_bank.npz`).",
+        "`pushoff_crouch/` is the nominal push-off trained from crouches alone; the nominal repeat leg",
+        "went on from it, also from the 3 -> 1 hand-overs. With `robust.scale_max` > 0 (`meta.json`:",
+        "`robust_from`) each expert then went on in chain order (`jump train-robust`): the push-off from",
+        "crouches with Table 2 errors x U(0, scale_max), the flight from its takeoffs (`start_bank.npz`),",
+        "the landing from those flights' touchdowns.",
         "",
         "| phase | params hash | timesteps | wall (s) | steps/s |",
         "| --- | --- | --- | --- | --- |",
