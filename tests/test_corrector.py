@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from pipeline.config import CORRECTOR_WINDOWS
 from pipeline.control.composed import ComposedController
 from pipeline.corrector.obs import EXTRA_DIM, ROBOT_DIM, TRANS_DIM, corrector_obs, obs_dim
 from pipeline.experts.policy import load_experts
@@ -333,7 +334,8 @@ def test_a_corrector_keeps_its_windows_from_training_to_evaluation(bc_dir, tmp_p
     meta = json.loads((out / "meta.json").read_text())
     assert meta["windows"] == ["start", "t12", "t23"]
     assert set(meta["val_frames"]) == {"start", "t12", "t23"}
-    assert "windows" not in json.loads((bc_dir / "meta.json").read_text())  # the default: every window
+    default = json.loads((bc_dir / "meta.json").read_text())  # params.yaml's windows (none: every one)
+    assert tuple(default.get("windows", CORRECTOR_WINDOWS)) == params.corrector.windows
     corr = load_corrector(out)
     ctl = ComposedController(load_experts(RELEASE), params, num_envs=2, seed=0, corrector=corr)
     assert ctl.corrector_windows == ("start", "t12", "t23")
