@@ -359,6 +359,7 @@ stages:
       - corrector.bc
       - corrector.teacher
       - corrector.windows
+      - corrector.first_cycle_only
     outs:
       - models/corrector/bc
     metrics:

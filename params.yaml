@@ -247,6 +247,10 @@ corrector:
   # the windows the corrector acts in (extension): start (the cycle start's t31 window) and the window
   # after each switch, t31 t12 t23. BC learns from those windows' frames, PPO acts in them only.
   windows: [start, t12, t23]
+  # the corrector acts in the first jump cycle only: from the first landing -> push-off hand-over on,
+  # hard switching (extension; false: every cycle). Its corrections of the later cycles lost a jump a
+  # cycle (docs/experiments.md, 2026-12-21); BC and the two-cycle PPO train with it, its meta keeps it.
+  first_cycle_only: true
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
     ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
   search:                 # the start's window: labels found by search on copies of the start

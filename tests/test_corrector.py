@@ -306,6 +306,29 @@ def test_the_corrector_acts_in_its_windows_only(params, windows):
     assert _acting_windows(params, windows) == set(windows)
 
 
+@pytest.mark.parametrize("first_cycle_only", [False, True])
+def test_a_first_cycle_corrector_leaves_the_later_cycles_to_hard_switching(params, first_cycle_only):
+    """``corrector.first_cycle_only``: no correction once an env has handed over 3 -> 1 (its second
+    jump cycle on); without it the second cycle's windows are corrected too."""
+    ctl = ComposedController(
+        load_experts(RELEASE),
+        params,
+        num_envs=6,
+        seed=3,
+        corrector=lambda inp: np.full((len(inp.env), 6), 0.05),
+        corrector_windows=("start", "t12", "t23"),
+        corrector_first_cycle_only=first_cycle_only,
+    )
+    before = after = 0
+    for _ in range(260):  # ~two jump cycles
+        settled = ctl.settled.copy()
+        corrected = np.abs(ctl.step().a_trans).sum(axis=1) > 0
+        before += int((corrected & ~settled).sum())
+        after += int((corrected & settled).sum())
+    assert settled.any() and before > 0
+    assert (after == 0) == first_cycle_only
+
+
 def test_unknown_corrector_window_is_refused_at_load(tmp_path):
     from pipeline.config import load_params
     from pipeline.errors import ConfigError
@@ -325,6 +348,7 @@ def test_a_corrector_keeps_its_windows_from_training_to_evaluation(bc_dir, tmp_p
 
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
     raw["corrector"]["windows"] = ["start", "t12", "t23"]
+    raw["corrector"]["first_cycle_only"] = True
     path = tmp_path / "params.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     data, search = bc_dir.parent / "transitions", bc_dir.parent / "search"
@@ -339,3 +363,4 @@ def test_a_corrector_keeps_its_windows_from_training_to_evaluation(bc_dir, tmp_p
     corr = load_corrector(out)
     ctl = ComposedController(load_experts(RELEASE), params, num_envs=2, seed=0, corrector=corr)
     assert ctl.corrector_windows == ("start", "t12", "t23")
+    assert meta["first_cycle_only"] is True and ctl.corrector_first_cycle_only

@@ -451,6 +451,9 @@ class CorrectorConfig:
     #: learns from those windows' frames only, PPO trains with its action applied in them only, and the
     #: trained corrector keeps the list (its meta), so it is evaluated where it was trained
     windows: tuple[str, ...] = CORRECTOR_WINDOWS
+    #: the corrector acts in the first jump cycle only: from the first landing -> push-off hand-over
+    #: on, hard switching (extension; BC and PPO train so, the trained corrector keeps it in its meta)
+    first_cycle_only: bool = False
 
     def __post_init__(self) -> None:
         bad = [w for w in self.windows if w not in CORRECTOR_WINDOWS]

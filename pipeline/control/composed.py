@@ -126,6 +126,9 @@ class ComposedController:
         corrector_windows: the windows a corrector acts in (names of
             :data:`pipeline.config.CORRECTOR_WINDOWS`); default the corrector's own ``windows``
             attribute (a trained corrector's meta), else every window.
+        corrector_first_cycle_only: the corrector acts in the first jump cycle only (hard switching
+            from the first 3 -> 1 hand-over on); default the corrector's own ``first_cycle_only``
+            attribute, else False.
     """
 
     def __init__(
@@ -138,8 +141,15 @@ class ComposedController:
         seed: int = 0,
         disturbance: Disturbance = NOMINAL,
         corrector_windows: Sequence[str] | None = None,
+        corrector_first_cycle_only: bool | None = None,
     ) -> None:
         self.disturbance = disturbance
+        first = corrector_first_cycle_only
+        #: the corrector acts in the first jump cycle only (before the first 3 -> 1 hand-over); default
+        #: the corrector's own ``first_cycle_only`` (a trained corrector's meta), else every cycle
+        self.corrector_first_cycle_only = bool(
+            getattr(corrector, "first_cycle_only", False) if first is None else first
+        )
         wins = corrector_windows if corrector_windows is not None else getattr(corrector, "windows", None)
         self.corrector_windows = tuple(CORRECTOR_WINDOWS if wins is None else wins)
         bad = [w for w in self.corrector_windows if w not in CORRECTOR_WINDOWS]
@@ -253,6 +263,8 @@ class ComposedController:
         t = np.maximum(active, 0)
         start = self.start_window(t)
         ok = np.where(start, self._acts_start, self._acts[t])
+        if self.corrector_first_cycle_only:  # settled: this episode has switched 3 -> 1 once
+            ok = ok & ~self.settled
         return (active >= 0) & ok
 
     def teacher_correction(self, a_diff: np.ndarray, win_open: np.ndarray) -> np.ndarray:

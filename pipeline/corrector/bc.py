@@ -44,12 +44,13 @@ BC_FIELDS = ("epoch", "train_loss", "val_loss", *(f"val_loss/{t}" for t in (*TRA
 
 
 def corrector_meta(params: Params, stage: str, seed: int, **extra: Any) -> dict[str, Any]:
-    """The meta of a corrector folder. ``windows`` (where it acts) only when not every window: the
-    correctors trained before ``corrector.windows`` keep their meta."""
+    """The meta of a corrector folder. ``windows`` (where it acts) only when not every window and
+    ``first_cycle_only`` only when set: the correctors trained before them keep their meta."""
     net = params.corrector.net
     wins = params.corrector.windows
     return {
         **({"windows": list(wins)} if tuple(wins) != CORRECTOR_WINDOWS else {}),
+        **({"first_cycle_only": True} if params.corrector.first_cycle_only else {}),
         "stage": stage,
         "sb3_algo": "PPO",
         "seed": seed,

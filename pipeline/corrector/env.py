@@ -71,6 +71,7 @@ class CorrectorEnv(SingleObjectVecEnv):
             seed=seed,
             disturbance=disturbance,
             corrector_windows=params.corrector.windows,
+            corrector_first_cycle_only=params.corrector.first_cycle_only,
         )
         d = obs_dim(self.net.extra_inputs)
         super().__init__(num_envs, spaces.Box(-np.inf, np.inf, shape=(d,), dtype=np.float32), ACT_SPACE)

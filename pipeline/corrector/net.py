@@ -114,6 +114,8 @@ class NetworkCorrector:
         self.heading_frame = bool(meta.get("heading_frame", False))  # correctors before it: world frame
         #: the windows it acts in (``corrector.windows`` when trained; before it: every window)
         self.windows: tuple[str, ...] = tuple(meta.get("windows", CORRECTOR_WINDOWS))
+        #: it acts in the first jump cycle only (``corrector.first_cycle_only`` when trained)
+        self.first_cycle_only = bool(meta.get("first_cycle_only", False))
 
     def __call__(self, inp: CorrectorInput) -> np.ndarray:
         x = torch.as_tensor(obs_from_input(inp, self.extra_inputs, heading_frame=self.heading_frame))
