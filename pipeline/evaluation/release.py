@@ -109,16 +109,19 @@ def release_experts(
         "crouches with Table 2 errors x U(0, scale_max), the flight from its takeoffs (`start_bank.npz`),",
         "the landing from those flights' touchdowns.",
         "",
+        "Timesteps are the expert's in all; wall and steps/s are its last leg's (a robust leg's: the",
+        "steps it went on for, from `finetune_from_timesteps`).",
+        "",
         "| phase | params hash | timesteps | wall (s) | steps/s |",
         "| --- | --- | --- | --- | --- |",
     ]
     for phase in PHASES:
         meta = json.loads((dst / phase / "meta.json").read_text())
         wall = read_wall_s(dst / phase)
-        lines.append(
-            f"| {phase} | `{meta['params_hash']}` | {meta['timesteps']:,} | {wall:.0f} | "
-            f"{meta['timesteps'] / max(wall, 1e-9):,.0f} |"
-        )
+        leg = meta["timesteps"] - int(meta.get("finetune_from_timesteps", 0))  # this leg's steps
+        rate = leg / max(wall, 1e-9)
+        steps = f"{meta['timesteps']:,}"
+        lines.append(f"| {phase} | `{meta['params_hash']}` | {steps} | {wall:.0f} | {rate:,.0f} |")
     lines += [
         "",
         f"## Evaluation ({episodes} episodes on each of seeds {list(seeds)}, each on its own phase's "
