@@ -276,17 +276,16 @@ def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):
     assert any(not np.allclose(runs[19200][k].numpy(), w0[k].numpy()) for k in actor if "weight" in k)
 
 
+def _constant_corrector_chain(params, **kw):
+    """6 envs of the released chain with a constant correction (0.05) as the corrector."""
+    corrector = lambda inp: np.full((len(inp.env), 6), 0.05)  # noqa: E731
+    return ComposedController(load_experts(RELEASE), params, num_envs=6, seed=3, corrector=corrector, **kw)
+
+
 def _acting_windows(params, windows, steps=260):
     """The kinds of window ("start", "t31", "t12", "t23") in which a constant correction was applied
     while 6 envs of the released chain ran ``steps`` steps (~two jump cycles)."""
-    ctl = ComposedController(
-        load_experts(RELEASE),
-        params,
-        num_envs=6,
-        seed=3,
-        corrector=lambda inp: np.full((len(inp.env), 6), 0.05),
-        corrector_windows=windows,
-    )
+    ctl = _constant_corrector_chain(params, corrector_windows=windows)
     names = np.array(["t31", "t12", "t23", "none"])
     seen: set[str] = set()
     for _ in range(steps):
@@ -310,14 +309,8 @@ def test_the_corrector_acts_in_its_windows_only(params, windows):
 def test_a_first_cycle_corrector_leaves_the_later_cycles_to_hard_switching(params, first_cycle_only):
     """``corrector.first_cycle_only``: no correction once an env has handed over 3 -> 1 (its second
     jump cycle on); without it the second cycle's windows are corrected too."""
-    ctl = ComposedController(
-        load_experts(RELEASE),
-        params,
-        num_envs=6,
-        seed=3,
-        corrector=lambda inp: np.full((len(inp.env), 6), 0.05),
-        corrector_windows=("start", "t12", "t23"),
-        corrector_first_cycle_only=first_cycle_only,
+    ctl = _constant_corrector_chain(
+        params, corrector_windows=("start", "t12", "t23"), corrector_first_cycle_only=first_cycle_only
     )
     before = after = 0
     for _ in range(260):  # ~two jump cycles
