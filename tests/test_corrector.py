@@ -125,13 +125,13 @@ def test_teacher_with_no_ramp_and_no_search_candidates_is_hard_switching(params)
     assert all(v == 0 for t in b["correction_abs_mean_per_joint"].values() for v in t)
 
 
-def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir):
+def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir, params):
     from stable_baselines3 import PPO
 
     from pipeline.corrector.net import TransitionFeatures
 
     meta = json.loads((bc_dir / "meta.json").read_text())
-    assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == {"t31", "t12", "t23", "start"}
+    assert meta["stage"] == "bc" and set(meta["val_loss_per_transition"]) == set(params.corrector.windows)
     assert all(np.isfinite(v) for v in meta["val_loss_per_transition"].values())
     rows = (bc_dir / "curve.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 and rows[0].startswith("epoch,train_loss,val_loss")  # smoke: 2 epochs
@@ -222,7 +222,7 @@ def test_the_start_opens_a_t31_window_that_does_not_end_the_cycle(params):
 
 def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
     """Every start's label is one of the candidates, and on a copy of that start it lands the CoM at
-    least as close over the foot as no correction (the search's argmin, re-run: copies are exact)."""
+    least as close over the foot as no correction (the search's argmin, re-run on copies)."""
     import pyarrow.parquet as pq
 
     from pipeline.corrector.search import candidates, touchdown_offset
@@ -246,7 +246,9 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     )
     with_label = touchdown_offset(load_experts(RELEASE), params, offsets=first, **args)
     without = touchdown_offset(load_experts(RELEASE), params, offsets=np.zeros((20, 6)), **args)
-    assert (with_label <= without + 1e-9).all()
+    # the same correction gives the same touchdown up to float rounding (~3e-8 m measured): each
+    # expert acts on the envs in its phase as one batch, and a batch of other size rounds differently
+    assert (with_label <= without + 1e-6).all()
 
 
 def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):

@@ -1,5 +1,7 @@
 """The batched VecEnv and the gymnasium env: API, checkers, determinism, blow-ups, bad input."""
 
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -11,7 +13,7 @@ import pipeline  # noqa: F401  (registers OneLegJump-v0)
 from pipeline.envs.phase_env import BatchedJumpEnv, OneLegJumpEnv
 from pipeline.errors import JumpError
 from pipeline.task.phases import PhaseTask
-from tests.conftest import CHAIN, RELEASE
+from tests.conftest import RELEASE
 
 pytestmark = pytest.mark.integration
 
@@ -340,14 +342,25 @@ def assert_same_bank(made: np.ndarray, released: np.ndarray, *, atol: float) -> 
     assert row.max() < atol, row.max()
 
 
-@pytest.mark.parametrize("phase", ["flight", "landing"])
-def test_released_banks_are_what_the_released_upstream_expert_hands_over(params, phase):
-    """Provenance: running the released upstream expert again makes the released bank, bit for bit."""
+@pytest.mark.parametrize(
+    ("chain", "phase", "upstream"),
+    [
+        ("release", "flight", "pushoff"),  # the robust push-off, from its disturbed crouches
+        ("release", "landing", "flight"),
+        ("nominal", "flight", "pushoff_crouch"),  # the nominal chain: from the crouch-trained push-off
+        ("nominal", "landing", "flight"),
+    ],
+)
+def test_released_banks_are_what_the_released_upstream_expert_hands_over(params, chain, phase, upstream):
+    """Provenance: running the released upstream expert again makes the released bank, bit for bit:
+    the release (the robust chain, under ``params.robust``) and the nominal chain beside it (robust off)."""
     from pipeline.envs.bank import PREVIOUS_PHASE, load_bank
     from pipeline.experts.banks import make_bank
 
-    made = make_bank(phase, params, CHAIN[phase])  # flight: from the crouch-trained push-off
-    released = load_bank(RELEASE / phase)
+    root = RELEASE if chain == "release" else RELEASE / "nominal"
+    p = params if chain == "release" else dataclasses.replace(params, robust=None)
+    made = make_bank(phase, p, root / upstream)
+    released = load_bank(root / phase)
     assert_same_bank(made.states, released.states, atol=1e-3)  # measured: 6.7e-5 across CPUs
     if phase == "landing":
         assert_same_bank(made.chain_states, released.chain_states, atol=1e-3)
@@ -355,13 +368,17 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 
 
 def test_released_pushoff_bank_is_what_the_released_chain_hands_over(params):
-    """Provenance of the push-off's bank: the released chain (crouch-trained push-off, flight,
-    landing) run again hands over 3 -> 1 in exactly the released states."""
-    from pipeline.envs.bank import load_bank
+    """Provenance of the nominal push-off's bank (its repeat leg; the robust push-off trains from
+    crouches alone and has none): the nominal chain (crouch-trained push-off, flight, landing) run
+    again hands over 3 -> 1 in exactly the released states."""
+    from pipeline.envs.bank import bank_path, load_bank
     from pipeline.experts.banks import make_chain_bank
 
-    made = make_chain_bank(params, RELEASE / "pushoff_crouch", RELEASE / "flight", RELEASE / "landing")
-    released = load_bank(RELEASE / "pushoff")
+    nominal = RELEASE / "nominal"
+    assert not bank_path(RELEASE / "pushoff").exists()
+    p = dataclasses.replace(params, robust=None)
+    made = make_chain_bank(p, nominal / "pushoff_crouch", nominal / "flight", nominal / "landing")
+    released = load_bank(nominal / "pushoff")
     assert_same_bank(made.states, released.states, atol=0.05)  # three experts in a row: 8.5e-3
     assert released.meta["source_phase"] == "landing"
 

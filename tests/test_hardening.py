@@ -245,8 +245,12 @@ def test_a_curve_from_before_a_new_reward_term_fine_tunes(tmp_path):
     from pipeline.experts.train import curve_fields
     from pipeline.io.artifacts import read_curve, write_curve
 
-    old = read_curve(RELEASE / "nominal" / "landing" / "curve.csv")
-    assert old and "reward/k" not in old[0]
+    rows = read_curve(RELEASE / "nominal" / "landing" / "curve.csv")  # today's: it has r_k
+    before = tmp_path / "before.csv"  # as a landing trained before r_k existed wrote it
+    write_curve(before, [{k: v for k, v in r.items() if k != "reward/k"} for r in rows],
+                [f for f in curve_fields() if f != "reward/k"])  # fmt: skip
+    old = read_curve(before)
+    assert old and "reward/k" in rows[0] and "reward/k" not in old[0]
     new = {**old[-1], "update": old[-1]["update"] + 1, "reward/k": 0.5}
     path = tmp_path / "curve.csv"
     write_curve(path, [*old, new], curve_fields())
