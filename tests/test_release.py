@@ -141,3 +141,14 @@ def test_released_corrector_opens_with_ppo_load(variant):
     if variant == "rl":  # trained on seeds no evaluation uses
         assert meta["seed"] not in (0, 1, 2, 3) and meta["timesteps"] > 0
     assert "corrector" in (RELEASE / "corrector" / "MODEL_CARD.md").read_text().lower()
+
+
+@pytest.mark.parametrize(("from_timesteps", "want"), [(0, 100.0), (64_000, 40.0), (10**9, 100.0)])
+def test_a_fine_tunes_card_times_its_own_leg(tmp_path, from_timesteps, want):
+    """A fine-tune's timing.json goes on from its source's wall (60 s here): the card's wall is
+    the leg's (40 s, ten updates of 6,400 steps at 1,600 steps/s), the whole without a leg."""
+    from pipeline.evaluation.release import read_leg_wall_s
+
+    ups = [[i, 64_000 + 6_400 * i, 60.0 + 4.0 * i, 1_600.0] for i in range(1, 11)]
+    (tmp_path / "timing.json").write_text(json.dumps({"wall_s": 100.0, "timesteps": 128_000, "updates": ups}))
+    assert read_leg_wall_s(tmp_path, from_timesteps) == pytest.approx(want)

@@ -12,7 +12,7 @@ from typing import Any
 from pipeline.config import PHASES, Params
 from pipeline.errors import JumpError
 from pipeline.experts.evaluate import APEX_TOLERANCE, SUCCESS_BAR, evaluate_expert_seeds
-from pipeline.io.artifacts import read_wall_s
+from pipeline.io.artifacts import TIMING_FILE, read_wall_s
 
 FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
 BARS = {
@@ -47,6 +47,23 @@ KEYS = {
         "settled_rate_far_start",
     ),
 }
+
+
+def read_leg_wall_s(d: Path, from_timesteps: int) -> float:
+    """Wall time of an expert's last leg, the steps after ``from_timesteps`` (a fine-tune's
+    ``finetune_from_timesteps``), from ``timing.json``'s per-update rows ``[update, timesteps,
+    wall_s, steps_per_s]``: a fine-tune's ``wall_s`` goes on from its source's wall, when the
+    source recorded one. The whole ``wall_s`` when there is no leg or no rows for it."""
+    wall = read_wall_s(d)
+    f = Path(d) / TIMING_FILE
+    if from_timesteps <= 0 or not f.exists():
+        return wall
+    rows = [u for u in json.loads(f.read_text()).get("updates", []) if u[1] > from_timesteps]
+    if not rows:
+        return wall
+    _, steps, at, sps = rows[0]
+    start = at - (steps - from_timesteps) / max(sps, 1e-9)  # the wall when the leg began
+    return max(wall - start, 0.0)
 
 
 def meets_bar(phase: str, r: dict[str, Any], params: Params) -> bool:
@@ -117,8 +134,9 @@ def release_experts(
     ]
     for phase in PHASES:
         meta = json.loads((dst / phase / "meta.json").read_text())
-        wall = read_wall_s(dst / phase)
-        leg = meta["timesteps"] - int(meta.get("finetune_from_timesteps", 0))  # this leg's steps
+        start = int(meta.get("finetune_from_timesteps", 0))
+        wall = read_leg_wall_s(dst / phase, start)
+        leg = meta["timesteps"] - start  # this leg's steps
         rate = leg / max(wall, 1e-9)
         steps = f"{meta['timesteps']:,}"
         lines.append(f"| {phase} | `{meta['params_hash']}` | {steps} | {wall:.0f} | {rate:,.0f} |")
