@@ -258,6 +258,11 @@ corrector:
     starts_smoke: 20
     starts_full: 1000
     seed: 50000           # searched starts: seeds 50000, 50001, ... (one per 100 envs)
+    # label by the cycle's success (then the touchdown offset), not by the offset alone: the oracle
+    # completes Table 2 0.793 of probe starts, with offset labels 0.713 (docs/experiments.md)
+    score: success
+    top_k: 5              # the cycle runs for the zero candidate and the 5 of the smallest offset
+    max_steps: 300        # control steps a candidate's cycle may take (3 s; a cycle takes ~1.4 s)
   net:
     transition_encoder: [64, 64]   # on o_trans = [a_diff, s_switch] (28)
     robot_encoder: [64, 64]        # on o_robot = [a_select, s_t] (28) (+ 5 extra inputs)

@@ -34,6 +34,11 @@ def test_loads(params):
             "must have 6 numbers",
         ),
         (lambda r: r["phases"]["pushoff"]["omega"].__setitem__("z", 1.0), "unknown key"),
+        (
+            lambda r: r["corrector"]["search"].__setitem__("score", "apex"),
+            "'corrector.search.score' must be one of offset, success, got 'apex'",
+        ),
+        (lambda r: r["corrector"]["search"].__setitem__("top_k", 0), "'corrector.search.top_k' must be >= 1"),
     ],
 )
 def test_bad_params_name_the_key(raw, mutate, msg):

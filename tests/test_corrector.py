@@ -221,34 +221,57 @@ def test_the_start_opens_a_t31_window_that_does_not_end_the_cycle(params):
 
 
 def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
-    """Every start's label is one of the candidates, and on a copy of that start it lands the CoM at
-    least as close over the foot as no correction (the search's argmin, re-run on copies)."""
+    """Every start's label is one of the candidates, and on a copy of that start it scores at least as
+    well as no correction (the search's argmin, re-run on copies): with ``score: success`` (params.yaml)
+    its cycle completes wherever the uncorrected one does, and the report says how often each did."""
     import pyarrow.parquet as pq
 
-    from pipeline.corrector.search import candidates, touchdown_offset
+    from pipeline.corrector.search import FAIL_PENALTY, candidate_outcomes, candidates
     from pipeline.data import keys as K
 
+    assert params.corrector.search.score == "success"
     root = bc_dir.parent / "search" / "start"
     info = json.loads((root / "search.json").read_text())
-    assert (
-        info["starts"] == 20 and info["touchdown_offset_median_best"] <= info["touchdown_offset_median_zero"]
-    )
+    assert info["starts"] == 20 and info["score"] == "success"
+    assert info["share_success_best"] >= info["share_success_zero"]
     table = pq.read_table(sorted((root / "data").glob("*/*.parquet"))[0])
     labels = np.array(table.column(K.TEACHER).to_pylist())
     cand = candidates(params)
-    assert (np.abs(labels[:, None, :] - cand[None]).max(-1).min(1) < 1e-6).all()
+    match = np.abs(labels[:, None, :] - cand[None]).max(-1) < 1e-6  # (frames, K)
+    assert match.any(1).all()
     ep = np.array(table.column("episode_index").to_pylist()).ravel()
-    first = labels[np.r_[0, np.flatnonzero(np.diff(ep)) + 1]]  # (20, 6) one label per start
-    args = dict(
+    k = match.argmax(1)[np.r_[0, np.flatnonzero(np.diff(ep)) + 1]]  # (20,) the label's candidate per start
+    off, win = candidate_outcomes(
+        load_experts(RELEASE),
+        params,
         seed=params.corrector.search.seed,
         num_envs=20,
         disturbance=Disturbance.table2(tuple(params.corrector.rl.disturb_scale)),
+        top_k=params.corrector.search.top_k,
     )
-    with_label = touchdown_offset(load_experts(RELEASE), params, offsets=first, **args)
-    without = touchdown_offset(load_experts(RELEASE), params, offsets=np.zeros((20, 6)), **args)
-    # the same correction gives the same touchdown up to float rounding (~3e-8 m measured): each
+    score = off + FAIL_PENALTY * ~win  # (K, 20)
+    ar = np.arange(20)
+    # the same correction gives the same rollout up to float rounding (~3e-8 m measured): each
     # expert acts on the envs in its phase as one batch, and a batch of other size rounds differently
-    assert (with_label <= without + 1e-6).all()
+    assert (score[k, ar] <= score[0] + 1e-6).all() and (win[k, ar] >= win[0]).all()
+    assert np.isclose(win[k, ar].mean(), info["share_success_best"])
+
+
+def test_success_is_run_for_the_zero_and_the_top_k_offsets_only(params):
+    """``top_k``: the cycle runs for the zero candidate and each start's k candidates of the smallest
+    touchdown offset, no other (the expensive part); the offsets are those of the offset-only search."""
+    from pipeline.corrector.search import candidate_outcomes
+
+    args = dict(seed=5, num_envs=8, disturbance=Disturbance.table2())
+    off_a, win_a = candidate_outcomes(load_experts(RELEASE), params, top_k=0, **args)
+    off_b, win_b = candidate_outcomes(load_experts(RELEASE), params, top_k=2, **args)
+    assert not win_a.any() and win_b.any()
+    np.testing.assert_array_equal(off_a, off_b)
+    ran = np.zeros_like(win_b)
+    ran[0] = True
+    for k in np.argsort(off_b, axis=0, kind="stable")[:2]:
+        ran[k, np.arange(8)] = True
+    assert not (win_b & ~ran).any()
 
 
 def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):

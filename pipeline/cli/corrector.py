@@ -183,3 +183,8 @@ def search_teacher_cmd(
         f"{rep['touchdown_offset_median_zero']:.3f} m "
         f"-> {rep['touchdown_offset_median_best']:.3f} m with the labels -> {out / 'start'}"
     )
+    if "share_success_best" in rep:
+        console.print(
+            f"search: cycles completed {rep['share_success_zero']:.2f} without a correction "
+            f"-> {rep['share_success_best']:.2f} with the labels"
+        )

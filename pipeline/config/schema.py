@@ -8,7 +8,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from pipeline.config.names import CORRECTOR_WINDOWS, VARIANTS, check_phase
+from pipeline.config.names import CORRECTOR_WINDOWS, SEARCH_SCORES, VARIANTS, check_phase
 from pipeline.errors import ConfigError
 
 
@@ -438,6 +438,23 @@ class SearchConfig:
     starts_smoke: int
     starts_full: int
     seed: int  # of the searched starts; disjoint from the evaluation and RL seeds
+    #: what a candidate is judged by: "offset" (the CoM-foot offset at the first touchdown) or
+    #: "success" (the cycle completed, then the offset; the cycle runs for the zero candidate and the
+    #: ``top_k`` of the smallest offset)
+    score: str = "offset"
+    max_steps: int = 300  # control steps a candidate's cycle may take with score "success"
+    top_k: int = 5  # with score "success": the candidates of the smallest offset whose cycle is run
+
+    def __post_init__(self) -> None:
+        if self.score not in SEARCH_SCORES:
+            raise ConfigError(
+                f"params.yaml: 'corrector.search.score' must be one of {', '.join(SEARCH_SCORES)}, "
+                f"got {self.score!r}"
+            )
+        if self.top_k < 1:  # more than the candidates: every candidate's cycle runs
+            raise ConfigError(f"params.yaml: 'corrector.search.top_k' must be >= 1, got {self.top_k}")
+        if self.max_steps < 1:
+            raise ConfigError(f"params.yaml: 'corrector.search.max_steps' must be >= 1, got {self.max_steps}")
 
 
 @dataclass(frozen=True)

@@ -7,8 +7,17 @@ by the disturbed push-off; corrections in the flight or landing windows barely m
 (docs/experiments.md). So for each disturbed start, K candidate corrections (constant over the
 start's window, which is active until takeoff) are tried on copies of the same start: the same
 seed, so every copy starts identically and the controller is deterministic. The label is the
-candidate with the smallest CoM-foot offset at the first touchdown (the zero correction on ties;
-a fall before touchdown scores worst). The labelled frames are written as a LeRobot dataset
+candidate with the best score (``corrector.search.score``; the zero correction on ties):
+
+* ``offset``: the smallest CoM-foot offset at the first touchdown (a fall before it scores worst);
+* ``success``: every candidate runs to its touchdown, then the zero candidate and the ``top_k`` of
+  the smallest offset run the whole cycle (``corrector.search.max_steps``); the label is the
+  completed cycle of the smallest offset, else the smallest offset. The offset is a proxy of the
+  landing. On the robust chain the oracle completes Table 2 0.793 of probe starts with top_k 5
+  (0.780 with 3, 0.817 with every candidate's cycle run, 0.713 with offset labels) for 1.4x the
+  offset search's time (every cycle run: ~7x; docs/experiments.md, 2026-12-21).
+
+The labelled frames are written as a LeRobot dataset
 (``data/search/start``, one episode per start, ``teacher.correction`` = the label) for BC.
 
 Candidates: 0 and a grid over the hip pitch and hip roll (j3, j4) of ``corrector.search.grid``
@@ -57,6 +66,36 @@ def _start_only(offsets: np.ndarray) -> Callable[[CorrectorInput], np.ndarray]:
     return corr
 
 
+#: a score's penalty for a candidate whose cycle failed (m; more than any touchdown offset)
+FAIL_PENALTY = 10.0
+
+
+def candidate_outcomes(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    seed: int,
+    num_envs: int,
+    disturbance: Disturbance,
+    top_k: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every candidate on copies of the starts (seed, env): the touchdown CoM-foot offset (K, n), and
+    whether the cycle completed (K, n), run for the zero candidate and for each start's ``top_k``
+    candidates of the smallest offset (False for the others; all False with ``top_k`` 0)."""
+    cand = candidates(params)
+    n = num_envs
+    run = lambda offsets, until_cycle: _run_candidate(  # noqa: E731
+        experts, params, seed, n, offsets, disturbance, until_cycle
+    )
+    off = np.stack([run(np.repeat(c[None], n, 0), False).offset for c in cand])
+    win = np.zeros(off.shape, bool)
+    if top_k:
+        ar = np.arange(n)
+        for k in (np.zeros(n, np.int64), *np.argsort(off, axis=0, kind="stable")[:top_k]):
+            win[k, ar] = run(cand[k], True).success
+    return off, win
+
+
 def candidate_scores(
     experts: dict[int, Any],
     params: Params,
@@ -65,16 +104,16 @@ def candidate_scores(
     num_envs: int,
     disturbance: Disturbance,
 ) -> np.ndarray:
-    """(K, n) touchdown CoM-foot offset of every candidate on copies of the starts (seed, env)."""
-    rows = []
-    for c in candidates(params):
-        offsets = np.repeat(c[None], num_envs, 0)
-        rows.append(
-            touchdown_offset(
-                experts, params, seed=seed, num_envs=num_envs, offsets=offsets, disturbance=disturbance
-            )
-        )
-    return np.stack(rows)
+    """(K, n) every candidate's score on copies of the starts (seed, env), lower is better, by
+    ``corrector.search.score``: "offset", the touchdown CoM-foot offset (inf where it fell first);
+    "success", the same plus :data:`FAIL_PENALTY` unless the cycle completed (run for the zero
+    candidate and the ``top_k`` of the smallest offset)."""
+    sc = params.corrector.search
+    top_k = sc.top_k if sc.score == "success" else 0
+    off, win = candidate_outcomes(
+        experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance, top_k=top_k
+    )
+    return off + FAIL_PENALTY * ~win if top_k else off
 
 
 def oracle_offsets(
@@ -101,6 +140,23 @@ def teacher_corrector(
     return lambda inp: inp.teacher + start(inp)
 
 
+def _run_candidate(
+    experts: dict[int, Any],
+    params: Params,
+    seed: int,
+    num_envs: int,
+    offsets: np.ndarray,
+    disturbance: Disturbance,
+    until_cycle: bool,
+) -> CandidateProbe:
+    ctl = ComposedController(
+        experts, params, num_envs=num_envs, seed=seed, disturbance=disturbance, corrector=_start_only(offsets)
+    )
+    probe = CandidateProbe(num_envs, params.env.foot_contact_eps, until_cycle=until_cycle)
+    rollout(ctl, [probe], max_steps=params.corrector.search.max_steps if until_cycle else 200)
+    return probe
+
+
 def touchdown_offset(
     experts: dict[int, Any],
     params: Params,
@@ -112,26 +168,34 @@ def touchdown_offset(
 ) -> np.ndarray:
     """(n,) horizontal CoM-foot distance at each env's first touchdown with ``offsets`` (n, 6) in its
     start window; inf where it fell (or never touched down) first."""
-    ctl = ComposedController(
-        experts, params, num_envs=num_envs, seed=seed, disturbance=disturbance, corrector=_start_only(offsets)
-    )
-    probe = TouchdownProbe(num_envs, params.env.foot_contact_eps)
-    rollout(ctl, [probe], max_steps=200)
-    return probe.offset
+    return _run_candidate(experts, params, seed, num_envs, offsets, disturbance, until_cycle=False).offset
 
 
-class TouchdownProbe:
-    """Each env's horizontal CoM-foot distance at its first touchdown (inf where it fell first)."""
+class CandidateProbe:
+    """Each env's horizontal CoM-foot distance at its first touchdown (inf where it fell first) and,
+    with ``until_cycle``, whether its jump cycle then completed (:meth:`ComposedController.cycle_done`);
+    an env is finished at its touchdown (or, with ``until_cycle``, at its cycle's end) or fall."""
 
-    def __init__(self, n: int, eps: float) -> None:
+    def __init__(self, n: int, eps: float, *, until_cycle: bool = False) -> None:
         self.offset = np.full(n, np.inf)
+        self.touched = np.zeros(n, bool)
+        self.success = np.zeros(n, bool)
         self.finished = np.zeros(n, bool)
         self.eps = eps
+        self.until_cycle = until_cycle
 
     def update(self, ctl: ComposedController, r: StepRecord) -> None:
-        td = ~self.finished & ctl.landed & (ctl.sim.foot_min_z() < self.eps) & ~r.fall
+        live = ~self.finished
+        td = live & ~self.touched & ctl.landed & (ctl.sim.foot_min_z() < self.eps) & ~r.fall
         self.offset[td] = np.linalg.norm(ctl.sim.kinematics().com_foot_xy()[td], axis=1)
-        self.finished |= td | r.fall | r.blowup
+        self.touched |= td
+        failed = live & (r.fall | r.blowup)
+        if self.until_cycle:
+            won = live & ctl.cycle_done(r)
+            self.success |= won
+            self.finished |= won | failed
+        else:
+            self.finished |= td | failed
 
     def done(self) -> np.ndarray:
         return self.finished
@@ -151,16 +215,24 @@ def search_labels(
     candidate as ``teacher.correction``, plus a report (mean offset with and without the label)."""
     cand = candidates(params)
     disturbance = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
+    success_scored = params.corrector.search.score == "success"
     episodes: list[dict[str, np.ndarray]] = []
-    zero_off, best_off, chosen = [], [], []
+    zero_off, best_off, zero_win, best_win, chosen = [], [], [], [], []
     batches = -(-starts // num_envs)
     for b in range(batches):
         s = seed + b
-        # (K, n)
-        scores = candidate_scores(experts, params, seed=s, num_envs=num_envs, disturbance=disturbance)
+        # (K, n) each
+        off, win = candidate_outcomes(
+            experts, params, seed=s, num_envs=num_envs, disturbance=disturbance,
+            top_k=params.corrector.search.top_k if success_scored else 0,
+        )  # fmt: skip
+        scores = off + FAIL_PENALTY * ~win if success_scored else off
         best = np.argmin(scores, axis=0)  # first minimum: the zero candidate on ties
-        zero_off.append(scores[0])
-        best_off.append(scores[best, np.arange(num_envs)])
+        ar = np.arange(num_envs)
+        zero_off.append(off[0])
+        best_off.append(off[best, ar])
+        zero_win.append(win[0])
+        best_win.append(win[best, ar])
         chosen.append(best)
         episodes += _frames(experts, params, s, num_envs, cand[best], disturbance)
         if progress is not None:
@@ -178,6 +250,12 @@ def search_labels(
         "share_below_0.08m_best": float((bo < 0.08).mean()),
         "share_zero_label": float((np.concatenate(chosen)[:starts] == 0).mean()),
     }
+    if success_scored:  # only then: an offset-scored search keeps its report
+        report.update(
+            score="success",
+            share_success_zero=float(np.concatenate(zero_win)[:starts].mean()),
+            share_success_best=float(np.concatenate(best_win)[:starts].mean()),
+        )
     return episodes, report
 
 
@@ -246,9 +324,18 @@ def write_search_dataset(
             "",
             f"- starts (episodes): {len(episodes)}, seed {report['seed']} (+1 per batch of envs)",
             f"- candidates: {report['candidates']} constant corrections of j3, j4 (grid {report['grid']} x",
-            "  max_correction); label = the one with the smallest CoM-foot offset at the first touchdown",
+            "  max_correction); label = the one with the smallest CoM-foot offset at the first touchdown"
+            + (" among those whose cycle completed (else of all)" if "share_success_best" in report else ""),
             f"- touchdown CoM-foot offset, median: {report['touchdown_offset_median_zero']:.3f} m without a",
             f"  correction, {report['touchdown_offset_median_best']:.3f} m with the label",
+            *(
+                [
+                    f"- cycles completed: {report['share_success_zero']:.2f} without a correction, "
+                    f"{report['share_success_best']:.2f} with the label"
+                ]
+                if "share_success_best" in report
+                else []
+            ),
             "- frames: while the start's window is active (until takeoff)",
             "",
             feature_table(),
