@@ -1,11 +1,11 @@
 """Probe (session 38): BC of the start window on more search-labelled starts.
 
-BC distils the search teacher (Table 2 0.713 on the matrix) to 0.550: it learns ~60 % of the label
-variance from 1000 searched starts (corrector.search.starts_full). Here the same search (seeds 50000,
-50001, ... one per 100 starts; the first 1000 starts are the released ones) is run for N starts and BC
-is retrained on the release harvest + those labels, everything else params.yaml (20 epochs, seed 0).
-Judged on probe seeds 201 / 202 / 203 x 100: two nominal cycles and Table 2, one cycle, beside the
-released BC (1000 starts) on the same starts.
+BC distils the search teacher (success labels: Table 2 0.803 on the matrix) to 0.603: it learns ~60 %
+of the label variance from 1000 searched starts (corrector.search.starts_full). Here the same search
+(params.yaml's score; seeds 50000, 50001, ... one per 100 starts; the first 1000 starts are the
+released ones) is run for N starts and BC is retrained on the release harvest + those labels,
+everything else params.yaml (20 epochs, seed 0). Judged on probe seeds 201 / 202 / 203 x 100: two
+nominal cycles and Table 2, one cycle, beside the pipeline's BC (models/corrector/bc, 1000 starts).
 
 Usage (repo root): python docs/probes/2026-12-21_bc_search_starts.py OUT [N]
 """
@@ -39,7 +39,7 @@ if not (bc_dir / "model.zip").exists():
                     epochs=params.corrector.bc.epochs_full, seed=params.seed)
     print("bc val loss", meta["val_loss"], meta["val_loss_per_transition"], "zero", meta["val_loss_zero_per_transition"],
           f"{meta['wall_s']:.0f} s", flush=True)
-for label, corr in (("released bc (1000)", Path("models/corrector/bc")), (f"bc ({n})", bc_dir)):
+for label, corr in (("pipeline bc (1000)", Path("models/corrector/bc")), (f"bc ({n})", bc_dir)):
     for name, kw in (("nominal, 2 cycles", {"cycles": 2}), ("Table 2", {"disturbance": Disturbance.table2()})):
         rows = np.array([evaluate(Path("models/chain"), params, variant="bc", episodes=100, seed=s, max_time=6.0,
                                   corrector_dir=corr, **kw)["survival_per_cycle"] for s in (201, 202, 203)])
