@@ -96,24 +96,24 @@ def candidate_outcomes(
     return off, win
 
 
-def candidate_scores(
+def search_outcomes(
     experts: dict[int, Any],
     params: Params,
     *,
     seed: int,
     num_envs: int,
     disturbance: Disturbance,
-) -> np.ndarray:
-    """(K, n) every candidate's score on copies of the starts (seed, env), lower is better, by
-    ``corrector.search.score``: "offset", the touchdown CoM-foot offset (inf where it fell first);
-    "success", the same plus :data:`FAIL_PENALTY` unless the cycle completed (run for the zero
-    candidate and the ``top_k`` of the smallest offset)."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`candidate_outcomes` as ``corrector.search`` asks, and every candidate's score, lower is
+    better: (off, win, score), each (K, n). "offset": the score is the touchdown CoM-foot offset (inf
+    where it fell first; ``win`` all False); "success": the same plus :data:`FAIL_PENALTY` unless the
+    cycle completed (run for the zero candidate and the ``top_k`` of the smallest offset)."""
     sc = params.corrector.search
     top_k = sc.top_k if sc.score == "success" else 0
     off, win = candidate_outcomes(
         experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance, top_k=top_k
     )
-    return off + FAIL_PENALTY * ~win if top_k else off
+    return off, win, (off + FAIL_PENALTY * ~win if top_k else off)
 
 
 def oracle_offsets(
@@ -126,7 +126,7 @@ def oracle_offsets(
 ) -> np.ndarray:
     """(n, 6) the best candidate of each start (seed, env), found on copies of the same starts
     (the first minimum: the zero correction on ties)."""
-    scores = candidate_scores(experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance)
+    _, _, scores = search_outcomes(experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance)
     return candidates(params)[np.argmin(scores, axis=0)]
 
 
@@ -155,20 +155,6 @@ def _run_candidate(
     probe = CandidateProbe(num_envs, params.env.foot_contact_eps, until_cycle=until_cycle)
     rollout(ctl, [probe], max_steps=params.corrector.search.max_steps if until_cycle else 200)
     return probe
-
-
-def touchdown_offset(
-    experts: dict[int, Any],
-    params: Params,
-    *,
-    seed: int,
-    num_envs: int,
-    offsets: np.ndarray,
-    disturbance: Disturbance,
-) -> np.ndarray:
-    """(n,) horizontal CoM-foot distance at each env's first touchdown with ``offsets`` (n, 6) in its
-    start window; inf where it fell (or never touched down) first."""
-    return _run_candidate(experts, params, seed, num_envs, offsets, disturbance, until_cycle=False).offset
 
 
 class CandidateProbe:
@@ -221,12 +207,9 @@ def search_labels(
     batches = -(-starts // num_envs)
     for b in range(batches):
         s = seed + b
-        # (K, n) each
-        off, win = candidate_outcomes(
-            experts, params, seed=s, num_envs=num_envs, disturbance=disturbance,
-            top_k=params.corrector.search.top_k if success_scored else 0,
-        )  # fmt: skip
-        scores = off + FAIL_PENALTY * ~win if success_scored else off
+        off, win, scores = search_outcomes(
+            experts, params, seed=s, num_envs=num_envs, disturbance=disturbance
+        )
         best = np.argmin(scores, axis=0)  # first minimum: the zero candidate on ties
         ar = np.arange(num_envs)
         zero_off.append(off[0])
