@@ -59,6 +59,29 @@ def test_cycles_survival_apex_and_switch_figures(params):
     assert abs(one["landing_vs_start_x_m_mean"] - one["landing_x_m_mean"]) < 0.05
 
 
+def test_where_the_episodes_end_and_the_per_cycle_figures(params):
+    """Every failed episode is counted once, in the phase it fell in (or as a timeout); each cycle's
+    takeoff angular momentum, touchdown offset and hand-over knee are measured, the first cycle's the
+    same with K = 1 and K = 3; under Table 2 the falls are in the landing (docs/experiments.md)."""
+    from pipeline.evaluation.matrix import evaluate
+
+    one = evaluate(RELEASE, params, episodes=12, seed=11)
+    three = evaluate(RELEASE, params, episodes=12, seed=11, cycles=3)
+    t2 = evaluate(RELEASE, params, episodes=30, seed=11, disturbance=Disturbance.table2(2.0))
+    for cell in (one, three, t2):
+        share = cell["failure_share"]
+        assert set(share) == {"pushoff", "flight", "landing", "timeout"}
+        assert sum(share.values()) == pytest.approx(1.0 - cell["success_rate"])
+    assert t2["success_rate"] < 0.9 and t2["failure_share"]["landing"] > 0.5 * (1 - t2["success_rate"])
+    for k in ("takeoff_angmom_xy_mean_per_cycle", "touchdown_com_foot_m_mean_per_cycle",
+              "handover_knee_rad_mean_per_cycle"):  # fmt: skip
+        assert len(three[k]) == 3 and len(one[k]) == 1, k
+        assert three[k][0] == pytest.approx(one[k][0]), k
+    assert all(0.0 < x < 3.0 for x in three["takeoff_angmom_xy_mean_per_cycle"])
+    assert all(0.0 <= x < 0.3 for x in three["touchdown_com_foot_m_mean_per_cycle"])
+    assert all(0.1 < x < 1.2 for x in three["handover_knee_rad_mean_per_cycle"])  # a crouch to push from
+
+
 def test_same_seed_same_starts_for_every_variant(params):
     experts = load_experts(RELEASE)
     a = ComposedController(experts, params, num_envs=6, seed=4)

@@ -20,6 +20,12 @@ Figures per cell (variant x condition):
   expert, state s_k at the switch -> s_k+1): ``switch_action_jump_max`` (largest ||a_k - a_k-1||),
   ``switch_roll_rate_jump_max`` and ``switch_pitch_rate_jump_max`` (largest |delta roll rate| and
   |delta pitch rate|, rad/s, the posture discontinuity of the paper's Figs. 8-9);
+- where the episodes end: ``failure_share`` {pushoff, flight, landing, timeout}, the share of all
+  envs that fell in each phase (any cycle) or ran out of time; per cycle, over the envs that got
+  there: ``takeoff_angmom_xy_mean_per_cycle`` (|L_xy| about the CoM at the 1 -> 2 switch, kg m^2/s;
+  what tips the later landings over), ``touchdown_com_foot_m_mean_per_cycle`` (|CoM - foot|_xy at
+  the first foot contact after the 2 -> 3 switch, m) and ``handover_knee_rad_mean_per_cycle`` (the
+  knee q5 at the 3 -> 1 switch: the crouch the next push-off starts from);
 - ``correction_abs_mean_per_joint`` (the paper's Fig. 10): per transition, the mean |a_trans| of
   each joint over the steps its window was the active one (0 for ``hard``); also as scalar keys
   ``correction_<t>_j<k>`` (k = 1..6), since DVC's metrics drop list values.
@@ -37,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import CYCLE_SECONDS, TRANSITIONS, VARIANTS, Params
+from pipeline.config import CYCLE_SECONDS, PHASE_NAMES, TRANSITIONS, VARIANTS, Params
 from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
 from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
@@ -55,6 +61,12 @@ def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | Non
     from pipeline.corrector.net import load_corrector
 
     return load_corrector(corrector_dir or controller_dir / "corrector" / variant)
+
+
+def _per_cycle_mean(x: np.ndarray) -> list[float]:
+    """Column means of (n, cycles) with NaN where an env never got there; NaN for an empty column."""
+    got = ~np.isnan(x)
+    return [float(x[got[:, k], k].mean()) if got[:, k].any() else float("nan") for k in range(x.shape[1])]
 
 
 def _stat(x: np.ndarray) -> tuple[float, float]:
@@ -152,6 +164,13 @@ def evaluate(
             for j in range(6)
         },
         "disturb_scale": disturbance.scale,
+        "failure_share": {
+            **{name: float((probe.fail_phase == k).mean()) for k, name in PHASE_NAMES.items()},
+            "timeout": float((~success & (probe.fail_phase == 0)).mean()),
+        },
+        "takeoff_angmom_xy_mean_per_cycle": _per_cycle_mean(probe.takeoff_angmom),
+        "touchdown_com_foot_m_mean_per_cycle": _per_cycle_mean(probe.touchdown_offset),
+        "handover_knee_rad_mean_per_cycle": _per_cycle_mean(probe.handover_knee),
         "switch_action_jump_mean": {
             t: float(jump_max[:, i][jump_max[:, i] > 0].mean()) if (jump_max[:, i] > 0).any() else 0.0
             for i, t in enumerate(TRANSITIONS)
@@ -189,6 +208,10 @@ class CycleProbe:
         self.prev_a = np.zeros((n, 6))
         self.corr_sum = np.zeros((3, 6))
         self.corr_n = np.zeros(3)
+        self.fail_phase = np.zeros(n, np.int64)  # phase (1, 2, 3) the env fell in; 0 none
+        self.takeoff_angmom = np.full((n, cycles), np.nan)  # |L_xy| at each cycle's 1 -> 2 switch
+        self.touchdown_offset = np.full((n, cycles), np.nan)  # |CoM - foot|_xy at its first touchdown
+        self.handover_knee = np.full((n, cycles), np.nan)  # q5 at its 3 -> 1 switch
 
     def done(self) -> np.ndarray:
         return self.finished
@@ -220,11 +243,19 @@ class CycleProbe:
         tk = live & (r.switched == 1) & (in_cycle < cycles)
         self.flew[tk, in_cycle[tk]] = True
         self.takeoff_xy[tk & first_cycle] = r.foot[tk & first_cycle, :2]
+        kin = ctl.sim.kinematics()
+        self.takeoff_angmom[tk, in_cycle[tk]] = np.linalg.norm(kin.angmom[tk, :2], axis=1)
         contact = ctl.sim.foot_min_z() < self.eps
         new_land = first_cycle & (ctl.phase == 3) & np.isnan(self.land_xy[:, 0]) & contact
         self.land_xy[new_land] = r.foot[new_land, :2]
+        rows = np.arange(len(c))
+        td = upd & (ctl.phase == 3) & contact & np.isnan(self.touchdown_offset[rows, c])
+        self.touchdown_offset[td, c[td]] = np.linalg.norm(kin.com_foot_xy()[td], axis=1)
+        ho = upd & (r.switched == 0)
+        self.handover_knee[ho, c[ho]] = r.next_state[ho, S.KNEE]
         self.in_cycle += (r.switched == 0) & live
         failed = live & (r.fall | r.blowup)
+        self.fail_phase[failed] = r.phase[failed]
         self.completed += live & ctl.cycle_done(r)
         ok = live & (self.completed >= cycles)
         self.success |= ok

@@ -39,6 +39,7 @@ from pipeline.reporting.tables import (
     ablation_table,
     cycles_table,
     experts_table,
+    failures_table,
     landing_table,
     paper_table,
     posture_table,
@@ -254,6 +255,13 @@ def build_report(
         "## Landing point",
         "",
         landing_table(metrics),
+        "",
+        "## Where the episodes end",
+        "",
+        "The share of all episodes of each cell that fell in each phase (in any cycle) or ran out of "
+        "time; the rest succeeded.",
+        "",
+        failures_table(metrics),
         "",
     ]
     if experts:

@@ -136,15 +136,52 @@ def landing_table(metrics: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _per_cycle(r: dict[str, Any], key: str, fmt: str) -> str:
+    """A per-cycle list of a cell as "a, b, ..." ("n/a" for a cell evaluated before it existed)."""
+    return ", ".join(_f(x, fmt) for x in r[key]) if key in r else "n/a"
+
+
 def cycles_table(metrics: dict[str, Any], condition: str) -> str:
-    lines = _md_table(["variant", "success", "completed after cycle 1, 2, ...", "apex per cycle (m)"])
+    """Per variant, through the cycles: survival, apex, the takeoff's angular momentum, the
+    touchdown's CoM-foot offset and the knee the landing hands over with (the next push-off's crouch)."""
+    lines = _md_table(
+        [
+            "variant",
+            "success",
+            "completed after cycle 1, 2, ...",
+            "apex per cycle (m)",
+            "takeoff \\|L_xy\\| (kg m²/s)",
+            "touchdown \\|CoM − foot\\| (m)",
+            "hand-over knee q5 (rad)",
+        ]
+    )
     for v, conds in metrics.items():
         r = conds.get(condition)
         if r is None:
             continue
         surv = ", ".join(f"{x:.2f}" for x in r["survival_per_cycle"])
-        apex = ", ".join(_f(x, ".2f") for x in r["apex_m_mean_per_cycle"])
-        lines.append(f"| {v} | {r['success_rate']:.3f} | {surv} | {apex} |")
+        cells = [
+            _per_cycle(r, "apex_m_mean_per_cycle", ".2f"),
+            _per_cycle(r, "takeoff_angmom_xy_mean_per_cycle", ".2f"),
+            _per_cycle(r, "touchdown_com_foot_m_mean_per_cycle", ".3f"),
+            _per_cycle(r, "handover_knee_rad_mean_per_cycle", ".2f"),
+        ]
+        lines.append(f"| {v} | {r['success_rate']:.3f} | {surv} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def failures_table(metrics: dict[str, Any]) -> str:
+    """Where the episodes that failed ended, per variant and condition: the share of all episodes
+    that fell in each phase (any cycle) or ran out of time."""
+    head = ["variant", "condition", "success", "fell in push-off", "flight", "landing", "timed out"]
+    lines = _md_table(head)
+    for v, conds in metrics.items():
+        for c, r in conds.items():
+            f = r.get("failure_share")
+            if f is None:
+                continue
+            shares = " | ".join(f"{f[k]:.3f}" for k in ("pushoff", "flight", "landing", "timeout"))
+            lines.append(f"| {v} | {c} | {r['success_rate']:.3f} | {shares} |")
     return "\n".join(lines)
 
 
