@@ -1,6 +1,6 @@
 """Probe: the robust push-off goes on REPEAT steps from a CHAIN_FRACTION share of the chain's own 3 -> 1
 hand-overs (chain = SRC pushoff/flight/landing), the rest Table-2-disturbed crouches (robust.scale_max);
-flight and landing copied from SRC. usage: po_repeat.py SRC OUT STEPS [CHAIN_FRACTION]"""
+flight and landing copied from SRC. usage: [CUT=0.8 FULL=1.0] python docs/probes/2026-12-22_s41_pushoff_repeat_own.py SRC OUT STEPS [CHAIN_FRACTION]"""
 import shutil, sys, time
 from pathlib import Path
 import yaml
@@ -10,6 +10,10 @@ src, out, steps = Path(sys.argv[1]), Path(sys.argv[2]), int(sys.argv[3])
 raw = yaml.safe_load(Path("params.yaml").read_text())
 if len(sys.argv) > 4:
     raw["repeat"]["chain_fraction"] = float(sys.argv[4])
+import os  # CUT / FULL: the fine-tune's takeoff-bonus cut and its full-cut |L_xy| (kg m^2/s)
+ft = raw["phases"]["pushoff"]["finetune"]
+ft["end_bonus_angmom_cut"] = float(os.environ.get("CUT", ft["end_bonus_angmom_cut"]))
+ft["end_bonus_angmom_full"] = float(os.environ.get("FULL", ft["end_bonus_angmom_full"]))
 out.mkdir(parents=True, exist_ok=True)
 (out / "params.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
 params = load_params(out / "params.yaml")
