@@ -65,8 +65,7 @@ def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | Non
 
 def _per_cycle_mean(x: np.ndarray) -> list[float]:
     """Column means of (n, cycles) with NaN where an env never got there; NaN for an empty column."""
-    got = ~np.isnan(x)
-    return [float(x[got[:, k], k].mean()) if got[:, k].any() else float("nan") for k in range(x.shape[1])]
+    return [_stat(col[~np.isnan(col)])[0] for col in x.T]
 
 
 def _stat(x: np.ndarray) -> tuple[float, float]:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import TRANSITIONS
+from pipeline.config import PHASES, TRANSITIONS
 
 #: what the paper reports (Sec. 3.2-3.4; Table 2 results are qualitative there: Figs. 8-9)
 PAPER = {
@@ -180,7 +180,7 @@ def failures_table(metrics: dict[str, Any]) -> str:
             f = r.get("failure_share")
             if f is None:
                 continue
-            shares = " | ".join(f"{f[k]:.3f}" for k in ("pushoff", "flight", "landing", "timeout"))
+            shares = " | ".join(f"{f[k]:.3f}" for k in (*PHASES, "timeout"))
             lines.append(f"| {v} | {c} | {r['success_rate']:.3f} | {shares} |")
     return "\n".join(lines)
 
