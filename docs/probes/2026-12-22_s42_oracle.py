@@ -159,6 +159,8 @@ def main() -> None:
     ap.add_argument("--failures-only", action="store_true", help="search only from the chain's failures")
     ap.add_argument("--cem", type=int, default=0, help="cross-entropy iterations (K samples each) instead of random noise")
     ap.add_argument("--cem-sigma", type=float, default=0.2)
+    ap.add_argument("--moved", default="", help="with --at start --cem: replay the found sequences on starts "
+                    "with Table 2 x scale (1 + eps), e.g. 0,1e-3,1e-2 (what survives a move of the start)")
     ap.add_argument("--save", type=Path, default=None, help="npz of per-env outcomes and touchdown figures")
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
     a = ap.parse_args()
@@ -177,6 +179,7 @@ def main() -> None:
         base = probe.success.copy()
         ids = np.flatnonzero(snap.taken & (~base if a.failures_only else True))
         best = np.zeros(100, bool)
+        winners: dict[int, np.ndarray] = {}  # env -> the first successful offset sequence found
         hop = np.full(100, np.nan)  # foot lift in the landing of the first search success found
         repro = np.zeros(100, bool)
         by_sigma = np.zeros(len(sigmas))
@@ -215,6 +218,8 @@ def main() -> None:
                     new = ok.any(axis=1) & ~found
                     j = np.argmax(ok, axis=1)
                     hop[part[new]] = fl.lift.reshape(m, k)[new, j[new]]
+                    for r in np.flatnonzero(new):
+                        winners[int(part[r])] = seq[r, j[r]].copy()
                     if it == 0:
                         first = ok[:, 0].copy()
                     found |= ok.any(axis=1)
@@ -237,6 +242,22 @@ def main() -> None:
             repro[part] = ok[:, 0]
             for j, s in enumerate(sigmas):
                 by_sigma[j] += ok[:, 1:][:, ((np.arange(1, k) - 1) % len(sigmas)) == j].mean(axis=1).sum()
+        if a.moved and a.at == "start" and winners:
+            blocks = next(iter(winners.values())).shape[0]
+            seqs = np.zeros((100, blocks, 6))
+            for i, w in winners.items():
+                seqs[i] = w
+            for eps in (float(x) for x in a.moved.split(",")):
+                c3 = Noisy(experts, params, num_envs=100, seed=seed, disturbance=Disturbance.table2(a.scale * (1 + eps)))
+                c3.setup_sequence(seqs, a.hold, EVENT_PHASES["start"])
+                p3 = CycleProbe(c3, params, cycles=1)
+                rollout(c3, [p3], max_steps=int(round(max_time / params.env.control_dt)))
+                z3 = Noisy(experts, params, num_envs=100, seed=seed, disturbance=Disturbance.table2(a.scale * (1 + eps)))
+                p4 = CycleProbe(z3, params, cycles=1)
+                rollout(z3, [p4], max_steps=int(round(max_time / params.env.control_dt)))
+                print(f"  seed {seed} start moved by eps {eps:g}: found sequences {p3.success.mean():.2f} "
+                      f"(of the recovered {p3.success[list(winners)].mean():.2f}); chain {p4.success.mean():.2f}",
+                      flush=True)
         n_taken = len(ids)
         if a.save is not None:
             out = Path(f"{a.save}_{seed}.npz")
