@@ -258,6 +258,32 @@ def main() -> None:
                 print(f"  seed {seed} start moved by eps {eps:g}: found sequences {p3.success.mean():.2f} "
                       f"(of the recovered {p3.success[list(winners)].mean():.2f}); chain {p4.success.mean():.2f}",
                       flush=True)
+        if a.moved and a.at != "start" and winners:
+            blocks = max(w.shape[0] for w in winners.values())
+            seqs = np.zeros((100, blocks, 6))
+            for i, w in winners.items():
+                seqs[i, : w.shape[0]] = w
+            all_ids = np.flatnonzero(snap.taken)
+            for eps in (float(x) for x in a.moved.split(",")):
+                out_ok = []
+                for zero in (False, True):
+                    rows = snap.rows[all_ids].copy()
+                    _, qv = ctl.sim.rows_qpos_qvel(rows)
+                    rows[:, ctl.sim._qvel_cols] = qv * (1 + eps)  # every velocity moved by eps of itself
+                    c3 = Noisy(experts, params, num_envs=len(all_ids), seed=seed, disturbance=dist)
+                    c3.sim.write_rows(np.arange(len(all_ids)), rows)
+                    for key in ARRAYS:
+                        getattr(c3, key)[:] = snap.ctl_arrays[key][all_ids]
+                    c3.setup_sequence(np.zeros_like(seqs[all_ids]) if zero else seqs[all_ids], a.hold,
+                                      EVENT_PHASES[a.at])
+                    p3 = CycleProbe(c3, params, cycles=1)
+                    left = max_time - snap.t[all_ids].min()
+                    rollout(c3, [p3], max_steps=int(round(left / params.env.control_dt)) + 1)
+                    out_ok.append(p3.success)
+                rec = np.isin(all_ids, list(winners))
+                print(f"  seed {seed} {a.at} velocities moved by eps {eps:g}: found sequences "
+                      f"{out_ok[0].mean():.2f} (of the recovered {out_ok[0][rec].mean():.2f}); chain {out_ok[1].mean():.2f}",
+                      flush=True)
         n_taken = len(ids)
         if a.save is not None:
             out = Path(f"{a.save}_{seed}.npz")
