@@ -33,8 +33,8 @@ EVENT_PHASES = {"start": (1, 2, 3), "takeoff": (2, 3), "touchdown": (3,)}
 
 
 class Touchdown:
-    """At each env's first foot contact after the 2 -> 3 switch: the CoM - foot offset and the
-    capture-point error |CoM + v / omega0 - foot|_xy (omega0 = sqrt(g / z_CoM - z_foot)), m."""
+    """At each env's first foot contact after the 2 -> 3 switch: the CoM - foot offset, the
+    capture-point error (:meth:`Kinematics.capture_foot_xy`) and the CoM's horizontal velocity."""
 
     def __init__(self, ctl: ComposedController, eps: float) -> None:
         n = ctl.n
@@ -44,15 +44,12 @@ class Touchdown:
         self.vel = np.full((n, 2), np.nan)
 
     def update(self, ctl, rec) -> None:
-        kin = ctl.sim.kinematics()
         m = (ctl.phase == 3) & ctl.alive & (ctl.sim.foot_min_z() < self.eps) & np.isnan(self.offset[:, 0])
         if m.any():
-            d = kin.com[m, :2] - kin.foot[m, :2]
-            z = np.maximum(kin.com[m, 2] - kin.foot[m, 2], 0.3)
-            v = kin.com_vel[m, :2]
-            self.offset[m] = d
-            self.cp[m] = d + v / np.sqrt(9.81 / z)[:, None]
-            self.vel[m] = v
+            kin = ctl.sim.kinematics().select(m)
+            self.offset[m] = kin.com_foot_xy()
+            self.cp[m] = kin.capture_foot_xy()
+            self.vel[m] = kin.com_vel[:, :2]
 
     def done(self):
         return None
@@ -268,8 +265,7 @@ def main() -> None:
                 out_ok = []
                 for zero in (False, True):
                     rows = snap.rows[all_ids].copy()
-                    _, qv = ctl.sim.rows_qpos_qvel(rows)
-                    rows[:, ctl.sim._qvel_cols] = qv * (1 + eps)  # every velocity moved by eps of itself
+                    ctl.sim.rows_qpos_qvel(rows)[1][:] *= 1 + eps  # every velocity moved by eps of itself
                     c3 = Noisy(experts, params, num_envs=len(all_ids), seed=seed, disturbance=dist)
                     c3.sim.write_rows(np.arange(len(all_ids)), rows)
                     for key in ARRAYS:
