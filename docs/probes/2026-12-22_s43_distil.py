@@ -221,9 +221,153 @@ def evaluate(a, params) -> None:
               flush=True)
 
 
+FEATURE_SCALE = np.array([0.15, 0.15, 0.6, 0.6, 0.1, 0.1, 1.0, 1.0])
+
+
+def features(c) -> np.ndarray:
+    """(N, 8) heading-frame CoM - foot offset xy, CoM velocity xy, roll, pitch, roll and pitch rates of
+    controller ``c``'s envs, over FEATURE_SCALE."""
+    from pipeline.robot import state as S
+
+    kin = c.sim.kinematics()
+    st = c.state
+    cs, sn = np.cos(st[:, S.YAW]), np.sin(st[:, S.YAW])
+
+    def rot(v):
+        return np.stack([cs * v[:, 0] + sn * v[:, 1], -sn * v[:, 0] + cs * v[:, 1]], axis=1)
+
+    return np.concatenate([rot(kin.com_foot_xy()), rot(kin.com_vel[:, :2]), st[:, S.ROLL:S.PITCH + 1],
+                           st[:, S.ANG_VEL.start:S.ANG_VEL.start + 2]], axis=1) / FEATURE_SCALE
+
+
+class Residual(ComposedController):
+    """Hard switching plus, in the landing, a linear feedback offset clip(W f(s) + b, -lim, lim) on
+    :func:`features`, recomputed every ``hold`` steps; env i uses candidate ``which[i]`` of ``theta``."""
+
+    def setup(self, theta: np.ndarray, which: np.ndarray, hold: int, lim: float) -> None:
+        nf = len(FEATURE_SCALE)
+        self.w = theta[:, : 6 * nf].reshape(-1, 6, nf)[which]
+        self.b = theta[:, 6 * nf :][which]
+        self.hold, self.lim, self.k = hold, lim, 0
+        self.off = np.zeros((self.n, 6))
+
+    def _act(self, phase, states):
+        out = super()._act(phase, states)
+        if states.shape[0] == self.n and hasattr(self, "w"):
+            if self.k % self.hold == 0:
+                self.off = np.clip(np.einsum("nij,nj->ni", self.w, features(self)) + self.b, -self.lim, self.lim)
+            self.k += 1
+            out = out + np.where((phase == 3)[:, None], self.off, 0.0)
+        return out
+
+
+def touchdowns(experts, params, seeds, dist, n):
+    """Snapshots of the chain at each env's 2 -> 3 switch over ``seeds`` (n envs each): rows (M, nstate),
+    controller arrays, touchdown features (M, 8), time and the chain's success."""
+    dt = params.env.control_dt
+    rows, arrays, feats, times, base = [], {k: [] for k in ARRAYS}, [], [], []
+    for seed in seeds:
+        ctl = ComposedController(experts, params, num_envs=n, seed=seed, disturbance=dist)
+        probe = CycleProbe(ctl, params, cycles=1)
+        snap = Snap(ctl, "touchdown", [0])
+        rollout(ctl, [probe, snap], max_steps=int(round(params.evaluate.max_time / dt)))
+        ids = np.flatnonzero(snap.taken)
+        f = features(restore(experts, params, snap, ids, seed, dist))
+        rows.append(snap.rows[ids])
+        for k in ARRAYS:
+            arrays[k].append(snap.ctl_arrays[k][ids])
+        feats.append(f)
+        times.append(snap.t[ids])
+        base.append(probe.success[ids])
+    return (np.concatenate(rows), {k: np.concatenate(v) for k, v in arrays.items()}, np.concatenate(feats),
+            np.concatenate(times), np.concatenate(base))
+
+
+def run_offsets(experts, params, td, offsets, dist, reps):
+    """Chain success of the touchdowns ``td`` tiled ``reps`` times, each copy acting its constant landing
+    offset ``offsets`` (reps * M, 6): (reps * M,) success and alive steps."""
+    rows, arrays, _, times, _ = td
+    m = len(rows)
+    c = Noisy(experts, params, num_envs=reps * m, seed=0, disturbance=dist)
+    c.sim.write_rows(np.arange(reps * m), np.tile(rows, (reps, 1)))
+    for k in ARRAYS:
+        getattr(c, k)[:] = np.concatenate([arrays[k]] * reps)
+    c.setup_sequence(offsets[:, None, :], 10**6, (3,))
+    p = CycleProbe(c, params, cycles=1)
+    alive = Alive(p)
+    rollout(c, [p, alive], max_steps=int(round((params.evaluate.max_time - times.min()) / params.env.control_dt)) + 1)
+    return p.success, alive.steps
+
+
+def run_feedback(experts, params, td, theta, dist, hold, lim):
+    """Chain success of the touchdowns ``td`` under each candidate of ``theta`` (P, dim) as a
+    :class:`Residual` landing: (P * M,) success and alive steps (candidate-major)."""
+    rows, arrays, _, times, _ = td
+    m, reps = len(rows), len(theta)
+    c = Residual(experts, params, num_envs=reps * m, seed=0, disturbance=dist)
+    c.sim.write_rows(np.arange(reps * m), np.tile(rows, (reps, 1)))
+    for k in ARRAYS:
+        getattr(c, k)[:] = np.concatenate([arrays[k]] * reps)
+    c.setup(theta, np.repeat(np.arange(reps), m), hold, lim)
+    p = CycleProbe(c, params, cycles=1)
+    alive = Alive(p)
+    rollout(c, [p, alive], max_steps=int(round((params.evaluate.max_time - times.min()) / params.env.control_dt)) + 1)
+    return p.success, alive.steps
+
+
+def linear(a, params) -> None:
+    """CEM over a linear map from the touchdown features to a constant landing offset,
+    offset = clip(W f + b, -LIM, LIM), scored by the chain's success on the training seeds' touchdowns;
+    then that map on the probe seeds (``--eval-seeds``), Table 2 and nominal."""
+    experts = load_experts(a.controller)
+    dist = Disturbance.table2(a.scale)
+    seeds = [int(s) for s in a.seeds.split(",")]
+    td = touchdowns(experts, params, seeds, dist, a.n)
+    f = td[2]
+    m, nf = f.shape
+    dim = 6 * nf + 6
+    rng = np.random.default_rng(a.seed)
+    mu, sd = np.zeros(dim), np.full(dim, a.cem_sigma)
+    if a.init is not None:
+        mu = np.load(a.init)
+    lim = a.limit
+    fb = a.feedback > 0
+
+    def run(theta, tdx, d):
+        if fb:
+            return run_feedback(experts, params, tdx, theta, d, a.feedback, lim)
+        return run_offsets(experts, params, tdx, offsets_of(theta, tdx[2]), d, len(theta))
+
+    def offsets_of(theta, feats):  # (P, dim), (M, nf) -> (P * M, 6)
+        w = theta[:, : 6 * nf].reshape(-1, 6, nf)
+        b = theta[:, 6 * nf :]
+        return np.clip(np.einsum("pij,mj->pmi", w, feats) + b[:, None], -lim, lim).reshape(-1, 6)
+
+    print(f"{m} touchdowns of seeds {seeds}; chain {td[4].mean():.3f} of them", flush=True)
+    for it in range(a.cem):
+        t0 = time.time()
+        theta = mu + sd * rng.normal(size=(a.k, dim))
+        theta[0] = mu
+        ok, steps = run(theta, td, dist)
+        score = ok.reshape(a.k, m).mean(1) + 1e-5 * steps.reshape(a.k, m).mean(1)
+        el = theta[np.argsort(-score)[: max(a.k // 4, 2)]]
+        print(f"  it {it}: mean's success {score[0]:.3f}; best {score.max():.3f}; {time.time() - t0:.0f} s", flush=True)
+        mu, sd = el.mean(0), el.std(0) + 0.01
+    np.save(a.out.with_suffix(".npy"), mu)
+    for name, d in (("table2", dist), ("nominal", Disturbance())):
+        out = []
+        for s in (int(x) for x in a.eval_seeds.split(",")):
+            tde = touchdowns(experts, params, [s], d, 100)
+            ok0, _ = run_offsets(experts, params, tde, np.zeros((len(tde[0]), 6)), d, 1)
+            ok, _ = run(mu[None], tde, d)
+            out.append((ok0.sum() / 100, ok.sum() / 100))
+        print(f"{name} on seeds {a.eval_seeds}: chain " + " ".join(f"{x:.2f}" for x, _ in out)
+              + " -> with the map " + " ".join(f"{y:.2f}" for _, y in out), flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("cmd", choices=["collect", "train", "eval"])
+    ap.add_argument("cmd", choices=["collect", "train", "eval", "linear"])
     ap.add_argument("controller", type=Path)
     ap.add_argument("--seeds", default="301")
     ap.add_argument("--n", type=int, default=100)
@@ -242,10 +386,15 @@ def main() -> None:
     ap.add_argument("--val", type=float, default=0.1, help="episodes held out")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--cells", default="table2,nominal")
+    ap.add_argument("--eval-seeds", default="201,202,203")
+    ap.add_argument("--feedback", type=int, default=0, help="linear: recompute the offset from the current "
+                    "state every N steps of the landing (0: one offset from the touchdown)")
+    ap.add_argument("--init", type=Path, default=None, help="linear: start the CEM mean from this .npy")
+    ap.add_argument("--limit", type=float, default=0.6, help="linear: |offset| bound")
     ap.add_argument("--params", type=Path, default=Path("params.yaml"))
     a = ap.parse_args()
     params = load_params(a.params)
-    {"collect": collect, "train": train, "eval": evaluate}[a.cmd](a, params)
+    {"collect": collect, "train": train, "eval": evaluate, "linear": linear}[a.cmd](a, params)
 
 
 if __name__ == "__main__":
