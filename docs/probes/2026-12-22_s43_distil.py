@@ -13,6 +13,9 @@ search's recoveries become labels for the landing:
              policy mean to the label; the saved observation normalisation unchanged) and writes a
              controller folder with that landing (push-off and flight copied).
 ``eval``     the one-cycle chain success (hard switching) under Table 2 and nominal on probe seeds.
+``linear``   CEM over a linear map from 8 touchdown features to one landing offset (or, ``--feedback N``,
+             the same map recomputed from the current state every N landing steps), scored by the
+             chain's success from the collection seeds' touchdowns; then judged on ``--eval-seeds``.
 
 DAgger: ``collect`` with the trained controller labels the states *its* landing visits (the CEM now
 searches offsets around the new landing), ``train`` on the union.
@@ -21,6 +24,8 @@ Usage (repo root):
   python docs/probes/2026-12-22_s43_distil.py collect models/release --seeds 301,302 --out /tmp/s43/d0
   python docs/probes/2026-12-22_s43_distil.py train models/release --data '/tmp/s43/d0_*.npz' --out /tmp/s43/c1
   python docs/probes/2026-12-22_s43_distil.py eval /tmp/s43/c1 --seeds 201,202,203
+  python docs/probes/2026-12-22_s43_distil.py linear models/release --seeds 301,302,303 --k 24 --cem 10 \
+      --cem-sigma 0.05 --out /tmp/s43/lin1   [--feedback 10 --init /tmp/s43/lin1.npy --cem 8]
 """
 
 from __future__ import annotations
