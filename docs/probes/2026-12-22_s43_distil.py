@@ -288,36 +288,34 @@ def touchdowns(experts, params, seeds, dist, n):
             np.concatenate(times), np.concatenate(base))
 
 
-def run_offsets(experts, params, td, offsets, dist, reps):
-    """Chain success of the touchdowns ``td`` tiled ``reps`` times, each copy acting its constant landing
-    offset ``offsets`` (reps * M, 6): (reps * M,) success and alive steps."""
+def _tiled_run(c, params, td, reps):
+    """Restore the touchdowns ``td`` tiled ``reps`` times into controller ``c`` (already set up) and run
+    the rest of the cycle: (reps * M,) success and alive steps."""
     rows, arrays, _, times, _ = td
-    m = len(rows)
-    c = Noisy(experts, params, num_envs=reps * m, seed=0, disturbance=dist)
-    c.sim.write_rows(np.arange(reps * m), np.tile(rows, (reps, 1)))
+    c.sim.write_rows(np.arange(reps * len(rows)), np.tile(rows, (reps, 1)))
     for k in ARRAYS:
         getattr(c, k)[:] = np.concatenate([arrays[k]] * reps)
-    c.setup_sequence(offsets[:, None, :], 10**6, (3,))
     p = CycleProbe(c, params, cycles=1)
     alive = Alive(p)
     rollout(c, [p, alive], max_steps=int(round((params.evaluate.max_time - times.min()) / params.env.control_dt)) + 1)
     return p.success, alive.steps
+
+
+def run_offsets(experts, params, td, offsets, dist, reps):
+    """Chain success of the touchdowns ``td`` tiled ``reps`` times, each copy acting its constant landing
+    offset ``offsets`` (reps * M, 6): (reps * M,) success and alive steps."""
+    c = Noisy(experts, params, num_envs=reps * len(td[0]), seed=0, disturbance=dist)
+    c.setup_sequence(offsets[:, None, :], 10**6, (3,))
+    return _tiled_run(c, params, td, reps)
 
 
 def run_feedback(experts, params, td, theta, dist, hold, lim):
     """Chain success of the touchdowns ``td`` under each candidate of ``theta`` (P, dim) as a
     :class:`Residual` landing: (P * M,) success and alive steps (candidate-major)."""
-    rows, arrays, _, times, _ = td
-    m, reps = len(rows), len(theta)
+    m, reps = len(td[0]), len(theta)
     c = Residual(experts, params, num_envs=reps * m, seed=0, disturbance=dist)
-    c.sim.write_rows(np.arange(reps * m), np.tile(rows, (reps, 1)))
-    for k in ARRAYS:
-        getattr(c, k)[:] = np.concatenate([arrays[k]] * reps)
     c.setup(theta, np.repeat(np.arange(reps), m), hold, lim)
-    p = CycleProbe(c, params, cycles=1)
-    alive = Alive(p)
-    rollout(c, [p, alive], max_steps=int(round((params.evaluate.max_time - times.min()) / params.env.control_dt)) + 1)
-    return p.success, alive.steps
+    return _tiled_run(c, params, td, reps)
 
 
 def linear(a, params) -> None:
