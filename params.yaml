@@ -223,6 +223,14 @@ robust:
   scale_max: 1.5
   timesteps_smoke: {pushoff: 6400, flight: 6400, landing: 6400}
   timesteps_full: {pushoff: 1500000, flight: 2000000, landing: 4000000}
+  # a fourth leg (0: none): after the landing's, the push-off goes on this many steps with a
+  # repeat.chain_fraction share of its starts this chain's own 3 -> 1 hand-overs (its robust leg kept in
+  # models/chain/pushoff/robust/, the flight's takeoffs come from it). A push-off that never met a retrained
+  # landing's hand-overs lost the later jumps; 1.5M steps of this leg took them back on 2 of 3 training seeds
+  # (0.87-0.89 -> 0.96-0.98; the third 0.78-0.86, docs/experiments.md 2026-12-22 session 44). Not yet
+  # through dvc repro, so 0 here
+  handover_timesteps_smoke: 0
+  handover_timesteps_full: 0
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

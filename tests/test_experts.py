@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pipeline.errors import ConfigError
 from pipeline.experts.policy import load_expert
 from tests.conftest import ROOT, kill_after_checkpoint
 
@@ -486,3 +487,41 @@ def test_the_robust_chain_goes_on_from_the_nominal_one_in_chain_order(tmp_path):
         a, b = RELEASE / ph, tmp_path / "copy" / ph
         assert files(a) == files(b)
         assert all((a / f).read_bytes() == (b / f).read_bytes() for f in files(a))
+
+
+def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_path):
+    """``robust.handover_timesteps``: after the three legs, the push-off goes on from its robust leg
+    (kept in ``pushoff/robust/``, where the flight's takeoffs come from) with this chain's own 3 -> 1
+    hand-overs in its bank; the first three legs keep the hashes they have without it, and a resume
+    finds the whole chain done."""
+    import dataclasses
+
+    from pipeline.config import PhaseBudget, RobustConfig, load_params
+    from pipeline.envs.bank import load_bank
+    from pipeline.experts.train import params_hash, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    rob = RobustConfig(
+        scale_max=1.5, timesteps_smoke=budget, timesteps_full=budget, handover_timesteps_smoke=640
+    )
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    chain = tmp_path / "chain"
+    metas = train_robust_chain(p, RELEASE, chain, num_envs=10)
+    leg1 = json.loads((chain / "pushoff" / "robust" / "meta.json").read_text())
+    assert metas["pushoff"]["timesteps"] == leg1["timesteps"] + 640
+    assert metas["pushoff"]["robust_from"] == str(chain / "pushoff" / "robust")
+    without = dataclasses.replace(p, robust=dataclasses.replace(rob, handover_timesteps_smoke=0))
+    assert leg1["params_hash"] == params_hash(without.finetune_leg("pushoff"), "pushoff", robust_leg=True)
+    assert metas["pushoff"]["params_hash"] != leg1["params_hash"]
+    flight_bank = load_bank(chain / "flight").meta
+    assert flight_bank["source_expert"] == str(chain / "pushoff" / "robust")  # takeoffs of the robust leg
+    handovers = load_bank(chain / "pushoff")
+    assert handovers.meta["source_phase"] == "landing" and len(handovers.states) > 0
+    before = (chain / "pushoff" / "model.zip").read_bytes()
+    again = train_robust_chain(p, RELEASE, chain, num_envs=10, resume=True)
+    assert again["pushoff"] == json.loads((chain / "pushoff" / "meta.json").read_text())
+    assert (chain / "pushoff" / "model.zip").read_bytes() == before  # done: not retrained
+    with pytest.raises(ConfigError, match="handover_timesteps_full"):
+        RobustConfig(scale_max=1.5, handover_timesteps_full=-1)

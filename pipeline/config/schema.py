@@ -312,11 +312,20 @@ class RobustConfig:
     scale_max: float = 0.0
     timesteps_smoke: PhaseBudget = PhaseBudget(pushoff=6400, flight=6400, landing=6400)
     timesteps_full: PhaseBudget = PhaseBudget(pushoff=1_500_000, flight=2_000_000, landing=4_000_000)
+    #: a fourth leg (0: none): after the landing's, the push-off goes on for this many steps from its
+    #: robust leg with a ``repeat.chain_fraction`` share of its starts this chain's own 3 -> 1 hand-overs
+    #: (a push-off that never met the hand-overs of a retrained landing lost the later jumps,
+    #: docs/experiments.md sessions 40 and 44)
+    handover_timesteps_smoke: int = 0
+    handover_timesteps_full: int = 0
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:
             raise ConfigError(f"params.yaml: 'robust.scale_max' must be >= 0, got {self.scale_max}")
         for prof in ("smoke", "full"):
+            n = getattr(self, f"handover_timesteps_{prof}")
+            if n < 0:
+                raise ConfigError(f"params.yaml: 'robust.handover_timesteps_{prof}' must be >= 0, got {n}")
             for ph in ("pushoff", "flight", "landing"):
                 n = getattr(getattr(self, f"timesteps_{prof}"), ph)
                 if n <= 0:
@@ -606,6 +615,14 @@ class Params:
             return 0
         smoke = self.profile_value(1, 0, profile) == 1
         return getattr(self.robust.timesteps_smoke if smoke else self.robust.timesteps_full, phase)
+
+    def handover_budget(self, profile: str | None = None) -> int:
+        """Timesteps of the robust chain's hand-over leg of the push-off (0: none), see
+        :class:`RobustConfig`; 0 also when the robust chain is off."""
+        if self.robust is None or self.robust.scale_max <= 0:
+            return 0
+        rob = self.robust
+        return self.profile_value(rob.handover_timesteps_smoke, rob.handover_timesteps_full, profile)
 
     def without_robust(self) -> Params:
         """These params with the robust chain off: what the nominal chain's stages train on."""

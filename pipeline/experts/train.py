@@ -79,9 +79,23 @@ _HASH_OPTIONAL = {
 }
 
 
-def params_hash(params: Params, phase: str, *, repeat: bool = False, robust_leg: bool = False) -> str:
+def _robust_spec(params: Params, *, handover: bool = False) -> dict[str, Any] | None:
+    """``params.robust`` as an expert's hash names it: the hand-over leg's budgets only for that leg
+    (``handover``), so that the first three legs keep their hashes whatever it is."""
+    if params.robust is None:
+        return None
+    d = asdict(params.robust)
+    if not handover:
+        del d["handover_timesteps_smoke"], d["handover_timesteps_full"]
+    return d
+
+
+def params_hash(
+    params: Params, phase: str, *, repeat: bool = False, robust_leg: bool = False, handover: bool = False
+) -> str:
     """Short hash of everything that defines an expert: env, its phase, PPO settings (and, for the
-    push-off's repeat leg, ``repeat``; for a leg of the robust chain, ``robust``)."""
+    push-off's repeat leg, ``repeat``; for a leg of the robust chain, ``robust``; for its hand-over
+    leg, ``handover``, the hand-over budgets too)."""
     ph = asdict(params.phase(phase))
     for part, optional in _HASH_OPTIONAL.items():
         d = ph if part is None else ph.get(part)
@@ -102,9 +116,9 @@ def params_hash(params: Params, phase: str, *, repeat: bool = False, robust_leg:
     if params.train.raced(phase):  # only when on: unraced experts keep their hashes
         spec["race"] = asdict(params.train.race)
     if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
-        spec["robust"] = asdict(params.robust)  # only when on: nominal experts keep their hashes
+        spec["robust"] = _robust_spec(params)  # only when on: nominal experts keep their hashes
     if robust_leg:
-        spec["robust_leg"] = asdict(params.robust) if params.robust is not None else None
+        spec["robust_leg"] = _robust_spec(params, handover=handover)
     blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -244,13 +258,15 @@ def _complete(
     *,
     repeat: bool = False,
     robust_leg: bool = False,
+    handover: bool = False,
 ) -> bool:
     """``out_dir`` holds a finished expert of these params with at least ``total_timesteps``."""
     meta = out_dir / "meta.json"
     if not (out_dir / "model.zip").exists() or not meta.exists():
         return False
     m = json.loads(meta.read_text())
-    same = m.get("params_hash") == params_hash(params, phase, repeat=repeat, robust_leg=robust_leg)
+    want = params_hash(params, phase, repeat=repeat, robust_leg=robust_leg, handover=handover)
+    same = m.get("params_hash") == want
     return same and int(m.get("timesteps", 0)) >= total_timesteps
 
 
@@ -449,14 +465,15 @@ def _train_leg(
     *,
     repeat: bool = False,
     robust_leg: bool = False,
+    handover: bool = False,
     val_bank: np.ndarray | None = None,
     extra_meta: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
     counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``);
-    ``robust_leg``: a leg of the robust chain (its hash names ``robust``); ``extra_meta``: more keys
-    for the expert's meta (a race's record)."""
+    ``robust_leg``: a leg of the robust chain (its hash names ``robust``; ``handover``: its hand-over
+    leg); ``extra_meta``: more keys for the expert's meta (a race's record)."""
     configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -464,7 +481,7 @@ def _train_leg(
     meta = {
         "phase": phase,
         "seed": seed,
-        "params_hash": params_hash(params, phase, repeat=repeat, robust_leg=robust_leg),
+        "params_hash": params_hash(params, phase, repeat=repeat, robust_leg=robust_leg, handover=handover),
         "total_timesteps": total_timesteps,
         "sb3_algo": "PPO",
         "num_envs": num_envs or params.env.num_envs,
@@ -534,8 +551,12 @@ def _train_leg(
 
 
 #: the env seed of each robust leg is ``seed + ROBUST_SEED_OFFSET[phase]``: streams no other leg draws
-#: (base ``seed``, fine-tune ``seed + 1``, repeat ``seed + 2``, race winners ``s + 3``)
-ROBUST_SEED_OFFSET = {"pushoff": 4, "flight": 5, "landing": 6}
+#: (base ``seed``, fine-tune ``seed + 1``, repeat ``seed + 2``, race winners ``s + 3``); ``handover``:
+#: the push-off's hand-over leg
+ROBUST_SEED_OFFSET = {"pushoff": 4, "flight": 5, "landing": 6, "handover": 7}
+#: with a hand-over leg, the push-off's robust leg (the one the flight's bank comes from) is kept in
+#: ``<chain>/pushoff/HANDOVER_BASE``, the push-off that goes on from it in ``<chain>/pushoff``
+HANDOVER_BASE = "robust"
 
 
 def copy_expert(src: Path, dst: Path) -> None:
@@ -548,6 +569,13 @@ def copy_expert(src: Path, dst: Path) -> None:
     shutil.copytree(src, tmp, ignore=shutil.ignore_patterns("checkpoint"))
     shutil.rmtree(dst, ignore_errors=True)
     tmp.rename(dst)  # whole or not at all: a crash leaves the old folder or the new one
+
+
+def _drop_stale_checkpoint(out_dir: Path, want_hash: str) -> None:
+    """Remove ``out_dir/checkpoint`` when it was made with other params (hash): the leg starts again."""
+    ck = out_dir / "checkpoint" / "meta.json"
+    if ck.exists() and json.loads(ck.read_text()).get("params_hash") != want_hash:
+        shutil.rmtree(out_dir / "checkpoint")
 
 
 def _offset_progress(progress: Any, done: int) -> Any:
@@ -577,7 +605,10 @@ def train_robust_chain(
       mix, hard switching lost the later jumps (five jumps 0.58-0.62 against 0.84-0.90; those are
       not the hand-overs of this chain's landing; docs/experiments.md 2026-12-18 session 32);
     - flight: from that push-off's takeoffs of those disturbed crouches;
-    - landing: from those flights' touchdowns.
+    - landing: from those flights' touchdowns;
+    - with ``robust.handover_timesteps_<profile>`` > 0, the push-off once more (its hand-over leg,
+      :func:`_train_handover_leg`): from the push-off above (kept in ``pushoff/robust/``) with a
+      ``repeat.chain_fraction`` share of its starts this chain's own 3 -> 1 hand-overs, into ``pushoff/``.
 
     Trained from scratch on the wide starts the landing never learned to settle (docs/experiments.md
     2026-12-18); going on from the nominal chain it keeps its nominal skill. With ``scale_max`` 0
@@ -593,21 +624,23 @@ def train_robust_chain(
         if not (nominal / phase / "model.zip").is_file():
             raise JumpError(f"the robust chain goes on from the nominal one: no {phase} expert in {nominal}")
     metas: dict[str, dict[str, Any]] = {}
+    handover = params.handover_budget()
+    #: where each leg's expert goes; the flight's bank comes from the push-off's robust leg
+    legs = {ph: out_dir / ph for ph in PHASES}
+    if handover > 0:
+        legs["pushoff"] = out_dir / "pushoff" / HANDOVER_BASE
     for phase in PHASES:
-        src, dst = nominal / phase, out_dir / phase
+        src, dst = nominal / phase, legs[phase]
         done = int(json.loads((src / "meta.json").read_text())["timesteps"])
         total = done + params.robust_budget(phase)
         leg = params.finetune_leg(phase)
         if resume and _complete(dst, leg, phase, total, robust_leg=True):
             metas[phase] = json.loads((dst / "meta.json").read_text())
             continue
-        want = params_hash(leg, phase, robust_leg=True)
-        ck = dst / "checkpoint" / "meta.json"
-        if ck.exists() and json.loads(ck.read_text()).get("params_hash") != want:
-            shutil.rmtree(dst / "checkpoint")  # made with other params: start the leg again
+        _drop_stale_checkpoint(dst, params_hash(leg, phase, robust_leg=True))
         bank = val = None  # the push-off: its disturbed crouches
         if phase in PREVIOUS_PHASE:
-            made = make_bank(phase, params, out_dir / PREVIOUS_PHASE[phase])
+            made = make_bank(phase, params, legs[PREVIOUS_PHASE[phase]])
             made.save(dst)
             bank = made.states
             val = made.chain_states if made.chain_states is not None else made.states
@@ -627,4 +660,50 @@ def train_robust_chain(
             val_bank=val,
             extra_meta={"robust_from": str(src)},
         )
+    if handover > 0:
+        cb = progress("pushoff") if progress is not None else None
+        metas["pushoff"] = _train_handover_leg(params, out_dir, handover, seed, resume, num_envs, cb)
     return metas
+
+
+def _train_handover_leg(
+    params: Params,
+    out_dir: Path,
+    timesteps: int,
+    seed: int,
+    resume: bool,
+    num_envs: int | None,
+    progress: Any,
+) -> dict[str, Any]:
+    """The robust chain's last leg: PPO goes on from the push-off of ``out_dir/pushoff/robust`` for
+    ``timesteps`` more steps (its fine-tune settings, Table 2 x U(0, ``scale_max``) crouches) with a
+    ``repeat.chain_fraction`` share of its starts the 3 -> 1 hand-overs of this chain (that push-off,
+    ``out_dir/flight``, ``out_dir/landing``; the bank written to ``out_dir/pushoff/start_bank.npz``),
+    into ``out_dir/pushoff`` (env seed ``seed + 7``). Returns its meta."""
+    if params.repeat is None:
+        raise JumpError("robust.handover_timesteps needs params.yaml's 'repeat' block (its chain_fraction)")
+    base, dst = out_dir / "pushoff" / HANDOVER_BASE, out_dir / "pushoff"
+    done = int(json.loads((base / "meta.json").read_text())["timesteps"])
+    total = done + timesteps
+    leg = params.finetune_leg("pushoff")
+    flags = {"repeat": True, "robust_leg": True, "handover": True}
+    if resume and _complete(dst, leg, "pushoff", total, **flags):
+        return json.loads((dst / "meta.json").read_text())
+    _drop_stale_checkpoint(dst, params_hash(leg, "pushoff", **flags))
+    bank = make_chain_bank(params, base, out_dir / "flight", out_dir / "landing")
+    bank.save(dst)
+    cb = _offset_progress(progress, done) if progress is not None else None
+    args = (resume, num_envs, cb, bank.states, base)
+    return _train_leg(
+        "pushoff",
+        leg,
+        dst,
+        total,
+        seed + ROBUST_SEED_OFFSET["handover"],
+        *args,
+        **flags,
+        extra_meta={
+            "robust_from": str(base),
+            "handovers_of": [str(base), str(out_dir / "flight"), str(out_dir / "landing")],
+        },
+    )
