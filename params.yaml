@@ -231,6 +231,11 @@ robust:
   # through dvc repro, so 0 here
   handover_timesteps_smoke: 0
   handover_timesteps_full: 0
+  # how that leg is chosen (one draw in three lost the later jumps, session 44): `seeds` runs (env seeds
+  # seed + 7, + stride, ...), each judged as the chain's push-off with hard switching on `episodes` starts
+  # of seed `seed` (no other stage draws it): `cycles` nominal jump cycles + one Table 2 cycle, the highest
+  # sum wins (pipeline.experts.train._train_handover_leg)
+  handover_race: {seeds: 3, stride: 1000, episodes: 100, seed: 6000, cycles: 5}
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

@@ -59,6 +59,21 @@ def test_cycles_survival_apex_and_switch_figures(params):
     assert abs(one["landing_vs_start_x_m_mean"] - one["landing_x_m_mean"]) < 0.05
 
 
+@pytest.mark.parametrize("disturb, cycles", [("none", 3), ("table2", 1)])
+def test_training_judges_a_chain_by_the_matrix_success_rule(params, disturb, cycles):
+    """The hand-over race's judge (``pipeline.experts.chain.chain_success``, below the evaluation
+    layer) gives the matrix's success rate on the same starts, for several cycles and under Table 2."""
+    from pipeline.evaluation.matrix import evaluate
+    from pipeline.experts.chain import chain_success
+
+    dist = Disturbance.table2(1.0) if disturb == "table2" else NOMINAL
+    cell = evaluate(RELEASE, params, episodes=16, seed=5, cycles=cycles, disturbance=dist)
+    got = chain_success(load_experts(RELEASE), params, disturbance=dist, cycles=cycles, episodes=16, seed=5)
+    assert got == cell["success_rate"]
+    if disturb == "table2":
+        assert 0 < got < 1  # the release chain falls on some Table 2 starts (about half)
+
+
 def test_where_the_episodes_end_and_the_per_cycle_figures(params):
     """Every failed episode is counted once, in the phase it fell in (or as a timeout); each cycle's
     takeoff angular momentum, touchdown offset and hand-over knee are measured, the first cycle's the

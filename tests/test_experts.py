@@ -492,19 +492,25 @@ def test_the_robust_chain_goes_on_from_the_nominal_one_in_chain_order(tmp_path):
 def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_path):
     """``robust.handover_timesteps``: after the three legs, the push-off goes on from its robust leg
     (kept in ``pushoff/robust/``, where the flight's takeoffs come from) with this chain's own 3 -> 1
-    hand-overs in its bank; the first three legs keep the hashes they have without it, and a resume
-    finds the whole chain done."""
+    hand-overs in its bank, once per seed of ``robust.handover_race``; the chain judges each run and
+    the best is the push-off. The first three legs keep the hashes they have without it, a resume
+    finds the whole chain done, and a resume with another race judges again without retraining."""
     import dataclasses
 
-    from pipeline.config import PhaseBudget, RobustConfig, load_params
+    from pipeline.config import HandoverRaceConfig, PhaseBudget, RobustConfig, load_params
     from pipeline.envs.bank import load_bank
-    from pipeline.experts.train import params_hash, train_robust_chain
+    from pipeline.experts.train import handover_seeds, params_hash, train_robust_chain
     from tests.conftest import RELEASE
 
     p = load_params(ROOT / "params.yaml")
     budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    race = HandoverRaceConfig(seeds=2, episodes=6, cycles=2)
     rob = RobustConfig(
-        scale_max=1.5, timesteps_smoke=budget, timesteps_full=budget, handover_timesteps_smoke=640
+        scale_max=1.5,
+        timesteps_smoke=budget,
+        timesteps_full=budget,
+        handover_timesteps_smoke=640,
+        handover_race=race,
     )
     p = dataclasses.replace(p, profile="smoke", robust=rob)
     chain = tmp_path / "chain"
@@ -519,9 +525,31 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
     assert flight_bank["source_expert"] == str(chain / "pushoff" / "robust")  # takeoffs of the robust leg
     handovers = load_bank(chain / "pushoff")
     assert handovers.meta["source_phase"] == "landing" and len(handovers.states) > 0
+    # the race: one run per seed, each judged on the chain; the push-off is the best run's files
+    record = metas["pushoff"]["handover_race"]
+    seeds = handover_seeds(p, p.seed)
+    assert seeds == [p.seed + 7, p.seed + 7 + race.stride]
+    assert [r["seed"] for r in record["runs"]] == seeds and record["settings"]["episodes"] == 6
+    for r in record["runs"]:
+        assert 0 <= r["nominal_cycles_success"] <= 1 and 0 <= r["table2_success"] <= 1
+        assert r["score"] == r["nominal_cycles_success"] + r["table2_success"]
+    best = max(record["runs"], key=lambda r: r["score"])  # a tie: the first
+    assert record["winner"] == best["seed"]
+    runs = {s: chain / "pushoff" / "handover" / f"seed_{s}" for s in seeds}
+    assert (runs[seeds[0]] / "model.zip").read_bytes() != (runs[seeds[1]] / "model.zip").read_bytes()
     before = (chain / "pushoff" / "model.zip").read_bytes()
+    assert before == (runs[record["winner"]] / "model.zip").read_bytes()
     again = train_robust_chain(p, RELEASE, chain, num_envs=10, resume=True)
     assert again["pushoff"] == json.loads((chain / "pushoff" / "meta.json").read_text())
     assert (chain / "pushoff" / "model.zip").read_bytes() == before  # done: not retrained
+    # judged again on another start set, from the runs already trained
+    stamps = {s: (d / "model.zip").stat().st_mtime_ns for s, d in runs.items()}
+    judged_elsewhere = dataclasses.replace(rob, handover_race=dataclasses.replace(race, seed=7))
+    other = dataclasses.replace(p, robust=judged_elsewhere)
+    third = train_robust_chain(other, RELEASE, chain, num_envs=10, resume=True)["pushoff"]
+    assert third["handover_race"]["settings"]["seed"] == 7
+    assert {s: (d / "model.zip").stat().st_mtime_ns for s, d in runs.items()} == stamps
     with pytest.raises(ConfigError, match="handover_timesteps_full"):
         RobustConfig(scale_max=1.5, handover_timesteps_full=-1)
+    with pytest.raises(ConfigError, match="handover_race.seeds"):
+        HandoverRaceConfig(seeds=0)

@@ -301,6 +301,32 @@ class RepeatConfig:
 
 
 @dataclass(frozen=True)
+class HandoverRaceConfig:
+    """How the robust chain's hand-over leg is chosen (:class:`RobustConfig`): the leg is trained
+    ``seeds`` times, env seeds ``seed + 7``, ``seed + 7 + stride``, ..., each to the leg's whole budget,
+    and the chain judges them: with each candidate as its push-off (the chain's flight and landing,
+    hard switching), ``episodes`` envs of evaluation seed ``seed`` run ``cycles`` nominal jump cycles
+    and one Table 2 cycle; the candidate with the highest sum of the two success rates (a tie: the
+    first) is the push-off. One draw in three of this leg lost the later jumps (docs/experiments.md
+    2026-12-22, session 44), and no selection on the push-off's own success sees them. ``seed`` is a
+    start stream no other stage draws (the matrix 1-3, the sweep 4-5, the expert bars 1000-3000,
+    ``train.select`` 4000)."""
+
+    seeds: int = 1
+    stride: int = 1000
+    episodes: int = 100
+    seed: int = 6000
+    cycles: int = 5
+
+    def __post_init__(self) -> None:
+        for name in ("seeds", "stride", "episodes", "cycles"):
+            if getattr(self, name) < 1:
+                raise ConfigError(
+                    f"params.yaml: 'robust.handover_race.{name}' must be >= 1, got {getattr(self, name)}"
+                )
+
+
+@dataclass(frozen=True)
 class RobustConfig:
     """Robust experts (issue 20; extension): Table 2 errors x U(0, ``scale_max``) on the push-off's
     crouches (``pipeline.task.disturbance``). In ``dvc repro`` the nominal legs train on them from the
@@ -318,6 +344,8 @@ class RobustConfig:
     #: docs/experiments.md sessions 40 and 44)
     handover_timesteps_smoke: int = 0
     handover_timesteps_full: int = 0
+    #: how that leg is chosen: several training seeds judged on the chain's five jumps and Table 2
+    handover_race: HandoverRaceConfig = HandoverRaceConfig()
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:

@@ -41,6 +41,7 @@ from pipeline.io.artifacts import (
     read_wall_s,
     resume_run,
     save_run,
+    write_into,
 )
 from pipeline.robot import state as S
 from pipeline.task.rewards import term_names
@@ -81,10 +82,11 @@ _HASH_OPTIONAL = {
 
 def _robust_spec(params: Params, *, handover: bool = False) -> dict[str, Any] | None:
     """``params.robust`` as an expert's hash names it: the hand-over leg's budgets only for that leg
-    (``handover``), so that the first three legs keep their hashes whatever it is."""
+    (``handover``), so that the first three legs keep their hashes whatever it is; never its race."""
     if params.robust is None:
         return None
     d = asdict(params.robust)
+    del d["handover_race"]  # how the hand-over leg is chosen, not how a run trains (its meta says)
     if not handover:
         del d["handover_timesteps_smoke"], d["handover_timesteps_full"]
     return d
@@ -666,6 +668,31 @@ def train_robust_chain(
     return metas
 
 
+def handover_seeds(params: Params, seed: int) -> list[int]:
+    """The env seeds of the hand-over leg's candidates for training seed ``seed``
+    (``robust.handover_race``): ``seed + 7``, then ``stride`` apart."""
+    race = params.robust.handover_race if params.robust is not None else None
+    n, stride = (1, 1) if race is None else (race.seeds, race.stride)
+    return [seed + ROBUST_SEED_OFFSET["handover"] + k * stride for k in range(n)]
+
+
+def _judge_handover(params: Params, pushoff: Path, out_dir: Path) -> dict[str, float]:
+    """The chain's figures with the push-off in ``pushoff`` (``out_dir``'s flight and landing, hard
+    switching; ``robust.handover_race``): ``cycles`` nominal jump cycles, one Table 2 cycle, and their
+    sum, the ``score`` the race picks by."""
+    from pipeline.experts.chain import chain_success
+    from pipeline.experts.policy import load_expert
+    from pipeline.task.disturbance import Disturbance
+
+    race = params.robust.handover_race
+    dirs = {1: pushoff, 2: out_dir / "flight", 3: out_dir / "landing"}
+    experts = {k: load_expert(d) for k, d in dirs.items()}
+    kw = {"episodes": race.episodes, "seed": race.seed}
+    cycles = chain_success(experts, params, cycles=race.cycles, **kw)
+    table2 = chain_success(experts, params, disturbance=Disturbance.table2(1.0), **kw)
+    return {"nominal_cycles_success": cycles, "table2_success": table2, "score": cycles + table2}
+
+
 def _train_handover_leg(
     params: Params,
     out_dir: Path,
@@ -678,32 +705,51 @@ def _train_handover_leg(
     """The robust chain's last leg: PPO goes on from the push-off of ``out_dir/pushoff/robust`` for
     ``timesteps`` more steps (its fine-tune settings, Table 2 x U(0, ``scale_max``) crouches) with a
     ``repeat.chain_fraction`` share of its starts the 3 -> 1 hand-overs of this chain (that push-off,
-    ``out_dir/flight``, ``out_dir/landing``; the bank written to ``out_dir/pushoff/start_bank.npz``),
-    into ``out_dir/pushoff`` (env seed ``seed + 7``). Returns its meta."""
+    ``out_dir/flight``, ``out_dir/landing``; the bank saved beside each run), once per env seed of
+    :func:`handover_seeds` into ``out_dir/pushoff/handover/seed_<s>`` (kept; a complete one is not
+    rerun on resume). Each run is judged as the chain's push-off (:func:`_judge_handover`) and the
+    best one's files go into ``out_dir/pushoff``, its meta with ``handover_race`` (the settings, every
+    run's figures, the winner). Returns that meta."""
     if params.repeat is None:
         raise JumpError("robust.handover_timesteps needs params.yaml's 'repeat' block (its chain_fraction)")
+    race = asdict(params.robust.handover_race)
     base, dst = out_dir / "pushoff" / HANDOVER_BASE, out_dir / "pushoff"
     done = int(json.loads((base / "meta.json").read_text())["timesteps"])
     total = done + timesteps
     leg = params.finetune_leg("pushoff")
     flags = {"repeat": True, "robust_leg": True, "handover": True}
     if resume and _complete(dst, leg, "pushoff", total, **flags):
-        return json.loads((dst / "meta.json").read_text())
-    _drop_stale_checkpoint(dst, params_hash(leg, "pushoff", **flags))
-    bank = make_chain_bank(params, base, out_dir / "flight", out_dir / "landing")
-    bank.save(dst)
-    cb = _offset_progress(progress, done) if progress is not None else None
-    args = (resume, num_envs, cb, bank.states, base)
-    return _train_leg(
-        "pushoff",
-        leg,
-        dst,
-        total,
-        seed + ROBUST_SEED_OFFSET["handover"],
-        *args,
-        **flags,
-        extra_meta={
-            "robust_from": str(base),
-            "handovers_of": [str(base), str(out_dir / "flight"), str(out_dir / "landing")],
-        },
-    )
+        m = json.loads((dst / "meta.json").read_text())
+        if (m.get("handover_race") or {}).get("settings") == race:
+            return m
+    bank = None
+    runs: list[dict[str, Any]] = []
+    for s in handover_seeds(params, seed):
+        d = dst / "handover" / f"seed_{s}"
+        if not (resume and _complete(d, leg, "pushoff", total, **flags)):
+            _drop_stale_checkpoint(d, params_hash(leg, "pushoff", **flags))
+            if bank is None:
+                bank = make_chain_bank(params, base, out_dir / "flight", out_dir / "landing")
+            bank.save(d)
+            cb = _offset_progress(progress, done) if progress is not None else None
+            extra = {
+                "robust_from": str(base),
+                "handovers_of": [str(base), str(out_dir / "flight"), str(out_dir / "landing")],
+            }
+            args = (resume, num_envs, cb, bank.states, base)
+            _train_leg("pushoff", leg, d, total, s, *args, **flags, extra_meta=extra)
+        runs.append({"seed": s, **_judge_handover(params, d, out_dir)})
+    win = max(range(len(runs)), key=lambda i: (runs[i]["score"], -i))
+    src = dst / "handover" / f"seed_{runs[win]['seed']}"
+    meta = json.loads((src / "meta.json").read_text())
+    meta["handover_race"] = {"settings": race, "runs": runs, "winner": runs[win]["seed"]}
+    (dst / "meta.json").unlink(missing_ok=True)  # a crash below leaves no complete-looking expert
+
+    def write(tmp: Path) -> None:
+        for f in src.iterdir():
+            if f.is_file() and f.name != "meta.json":
+                shutil.copy2(f, tmp / f.name)
+        (tmp / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+    write_into(dst, write)
+    return meta

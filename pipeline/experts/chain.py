@@ -1,0 +1,52 @@
+"""Judging a whole chain inside training (the robust chain's hand-over race,
+:func:`pipeline.experts.train._train_handover_leg`): the composed chain of three experts, hard switching,
+and the share of envs that complete their jump cycles: the matrix's success rule
+(:class:`pipeline.evaluation.matrix.CycleProbe`, a layer above), without its other figures."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from pipeline.config import CYCLE_SECONDS, Params
+from pipeline.control.composed import ComposedController
+from pipeline.control.rollout import rollout
+
+
+class _Survival:
+    """Cycles each env's chain completes alive (:meth:`ComposedController.cycle_done`); an env is
+    finished when it falls, blows up or has completed ``cycles``. Done when every env is."""
+
+    def __init__(self, n: int, cycles: int) -> None:
+        self.cycles = cycles
+        self.completed = np.zeros(n, np.int64)
+        self.finished = np.zeros(n, bool)
+
+    def update(self, ctl: Any, rec: Any) -> None:
+        live = ~self.finished
+        self.completed += live & ctl.cycle_done(rec)
+        self.finished |= live & (rec.fall | rec.blowup | (self.completed >= self.cycles))
+
+    def done(self) -> np.ndarray:
+        return self.finished
+
+
+def chain_success(
+    experts: dict[int, Any],
+    params: Params,
+    *,
+    disturbance: Any = None,
+    cycles: int = 1,
+    episodes: int = 100,
+    seed: int = 0,
+) -> float:
+    """Share of ``episodes`` envs (seed ``seed``) whose composed chain (``experts``: {1: push-off,
+    2: flight, 3: landing}, hard switching, ``disturbance`` on each start; None: nominal) completes
+    ``cycles`` jump cycles without a fall: the matrix's success rule (``pipeline.evaluation.matrix``),
+    for judging a chain inside training."""
+    kw = {} if disturbance is None else {"disturbance": disturbance}
+    ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, **kw)
+    probe = _Survival(episodes, cycles)
+    rollout(ctl, [probe], max_steps=int(round(cycles * CYCLE_SECONDS / params.env.control_dt)))
+    return float((probe.completed >= cycles).mean())
