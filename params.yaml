@@ -227,8 +227,8 @@ robust:
   # repeat.chain_fraction share of its starts this chain's own 3 -> 1 hand-overs (its robust leg kept in
   # models/chain/pushoff/robust/, the flight's takeoffs come from it). A push-off that never met a retrained
   # landing's hand-overs lost the later jumps; 1.5M steps of this leg took them back on 2 of 3 training seeds
-  # (0.87-0.89 -> 0.96-0.98; the third 0.78-0.86, docs/experiments.md 2026-12-22 session 44). Not yet
-  # through dvc repro, so 0 here
+  # (0.87-0.89 -> 0.96-0.98; the third 0.78-0.86, docs/experiments.md 2026-12-22 session 44). Behind a
+  # landing trained +8M it did not (five jumps 0.44 without it, 0.28-0.47 with it on 3 seeds; session 45), so 0 here
   handover_timesteps_smoke: 0
   handover_timesteps_full: 0
   # how that leg is chosen (one draw in three lost the later jumps, session 44): `seeds` runs (env seeds
