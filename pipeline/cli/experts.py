@@ -1,4 +1,5 @@
-"""``jump train-expert|train-pushoff-repeat|train-robust|eval-expert|release-experts``: the phase experts."""
+"""``jump train-expert|train-pushoff-repeat|train-robust|eval-expert|release-experts|restore-nominal``: the
+phase experts."""
 
 from __future__ import annotations
 
@@ -230,3 +231,21 @@ def release_experts_cmd(
     for r in res.values():
         console.print(summary(r))
     console.print(f"wrote {dst}/MODEL_CARD.md")
+
+
+@app.command("restore-nominal")
+@user_errors
+def restore_nominal_cmd(
+    src: Path = typer.Option(
+        Path("models/release/nominal"),
+        help="The released nominal chain (pushoff_crouch/ flight/ landing/ pushoff/).",
+    ),
+) -> None:
+    """Restore the nominal experts' DVC stages (train_pushoff_crouch, train_flight, train_landing,
+    train_pushoff) from the release into the workspace and the DVC cache, when dvc.lock says they
+    made exactly these files, so that `dvc repro` on a fresh clone starts at train_robust (~66 min
+    less on a 2-core machine). Run from the repository root; on any mismatch nothing changes."""
+    from pipeline.evaluation.release import NOMINAL_STAGES, restore_nominal
+
+    for stage in restore_nominal(src):
+        console.print(f"{stage}: restored models/experts/{NOMINAL_STAGES[stage]} from {src} (up to date)")

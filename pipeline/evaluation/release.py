@@ -1,13 +1,20 @@
 """Copy trained experts into ``models/release/`` (tracked in git) with a model card and their
-evaluation figures, so later stages and users can run without training first."""
+evaluation figures, so later stages and users can run without training first; and put the released
+nominal experts back where their DVC stages write them (:func:`restore_nominal`)."""
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import subprocess
+import sys
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 from pipeline.config import PHASES, Params
 from pipeline.errors import JumpError
@@ -221,3 +228,99 @@ def write_corrector_evaluation(dst: Path) -> None:
             "jump: `jump report --controller models/release` (-> `reports/quick/report.md`).",
         ]
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
+
+
+#: the DVC stages of the nominal chain, in chain order (each one's deps include the one before's
+#: outputs), and the released folder of each: its outs in ``dvc.lock`` are ``models/experts/<name>``
+#: (that folder) and ``reports/curves/<name>.csv`` (its ``curve.csv``)
+NOMINAL_STAGES: dict[str, str] = {
+    "train_pushoff_crouch": "pushoff_crouch",
+    "train_flight": "flight",
+    "train_landing": "landing",
+    "train_pushoff": "pushoff",
+}
+
+
+def _dvc(root: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "DVC_NO_ANALYTICS": "1"}
+    cmd = [sys.executable, "-m", "dvc", *args]
+    return subprocess.run(cmd, cwd=root, capture_output=True, text=True, env=env)
+
+
+def _last_line(r: subprocess.CompletedProcess[str]) -> str:
+    lines = (r.stderr or r.stdout).strip().splitlines()
+    return lines[-1] if lines else f"exit status {r.returncode}"
+
+
+def restore_nominal(src: Path, root: Path = Path(".")) -> list[str]:
+    """Put the released nominal experts (``src/<name>``, e.g. ``models/release/nominal``) back where
+    the DVC stages of :data:`NOMINAL_STAGES` write them (their outs in ``dvc.lock``), and into the
+    DVC cache, when ``dvc.lock`` says those stages made exactly these files; ``dvc repro`` then
+    starts after them (on a fresh clone, which has no DVC cache, it would retrain all four).
+
+    DVC judges it: after the copy, ``dvc status`` of the four stages may only say that their
+    outputs are not in the cache; on any changed dep, param or output hash the workspace is put
+    back as it was and :class:`JumpError` says which. Then ``dvc commit`` caches the outputs,
+    rewriting the same lock entries. Returns the stages restored."""
+    root = Path(root)
+    src = src if Path(src).is_absolute() else root / src
+    lock_file = root / "dvc.lock"
+    if not lock_file.is_file():
+        raise JumpError(f"no dvc.lock in {root}: run this from the repository root")
+    lock = yaml.safe_load(lock_file.read_text()).get("stages", {})
+    copies: list[tuple[Path, Path]] = []  # (released file or folder, workspace path)
+    for stage, name in NOMINAL_STAGES.items():
+        if stage not in lock:
+            raise JumpError(f"dvc.lock has no stage {stage}: nothing to restore it to")
+        if not (src / name / "model.zip").is_file() or not (src / name / "curve.csv").is_file():
+            raise JumpError(f"no released nominal expert at {src / name} (model.zip, curve.csv)")
+        for out in lock[stage].get("outs", []):
+            path = Path(out["path"])
+            copies.append((src / name / "curve.csv" if path.suffix == ".csv" else src / name, root / path))
+    aside = Path(tempfile.mkdtemp(prefix=".restore-nominal-", dir=root))
+    moved: list[tuple[Path, Path | None]] = []  # (workspace path, its previous content kept aside)
+    try:
+        for what, dst in copies:
+            kept = None
+            if dst.exists():
+                kept = aside / str(len(moved))
+                shutil.move(dst, kept)
+            moved.append((dst, kept))
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            if what.is_dir():
+                shutil.copytree(what, dst)
+            else:
+                shutil.copy2(what, dst)
+        stages = list(NOMINAL_STAGES)
+        r = _dvc(root, "status", "--json", *stages)
+        if r.returncode != 0:
+            raise JumpError(f"dvc status failed: {_last_line(r)}")
+        wrong = []
+        for stage, changes in json.loads(r.stdout or "{}").items():
+            for change in changes:
+                if not isinstance(change, dict):
+                    wrong.append(f"{stage}: {change}")
+                    continue
+                outs = change.get("changed outs", {})
+                if set(change) - {"changed outs"} or any(v != "not in cache" for v in outs.values()):
+                    wrong.append(f"{stage}: {json.dumps(change)}")
+        if wrong:
+            raise JumpError(
+                f"dvc.lock does not record {src} as the nominal stages' outputs (changed code, params "
+                "or files), nothing restored: " + "; ".join(wrong)
+            )
+        r = _dvc(root, "commit", "--force", *stages)
+        if r.returncode != 0:
+            raise JumpError(f"dvc commit failed: {_last_line(r)}")
+    except BaseException:
+        for dst, kept in reversed(moved):
+            if dst.is_dir():
+                shutil.rmtree(dst)
+            elif dst.exists():
+                dst.unlink()
+            if kept is not None:
+                shutil.move(kept, dst)
+        raise
+    finally:
+        shutil.rmtree(aside, ignore_errors=True)
+    return list(NOMINAL_STAGES)
