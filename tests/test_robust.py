@@ -62,3 +62,35 @@ def test_a_negative_scale_is_refused(base):
     raw["robust"] = {"scale_max": -1.0}
     with pytest.raises(ConfigError, match="robust.scale_max"):
         parse_params(raw)
+
+
+def test_the_landing_leg_alone_trains_on_a_crouched_settle(base):
+    """``robust.landing_min_knee``: the robust chain's landing leg settles only with the knee bent
+    (its ``settle.min_knee``, so its params hash names it); the push-off and flight legs and every
+    nominal expert keep their params and hashes, so they are not retrained for it."""
+    from pipeline.experts.train import params_hash
+
+    on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, landing_min_knee=0.3))
+    assert on.robust_leg("landing").phase("landing").settle.min_knee == 0.3
+    assert base.robust_leg("landing").phase("landing").settle == base.phase("landing").settle
+    for ph in ("pushoff", "flight"):
+        assert on.robust_leg(ph) == dataclasses.replace(base.robust_leg(ph), robust=on.robust)
+        assert params_hash(on.robust_leg(ph), ph, robust_leg=True) == params_hash(
+            base.robust_leg(ph), ph, robust_leg=True
+        )
+    for ph in ("pushoff", "flight", "landing"):
+        assert params_hash(on, ph) == params_hash(base, ph)
+    assert params_hash(on.robust_leg("landing"), "landing", robust_leg=True) != params_hash(
+        base.robust_leg("landing"), "landing", robust_leg=True
+    )
+
+
+@pytest.mark.parametrize("knee", [0.0, -0.3])
+def test_a_landing_min_knee_must_be_positive(knee):
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["robust"]["landing_min_knee"] = knee
+    with pytest.raises(ConfigError, match="robust.landing_min_knee"):
+        parse_params(raw)

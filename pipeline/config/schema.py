@@ -346,6 +346,10 @@ class RobustConfig:
     handover_timesteps_full: int = 0
     #: how that leg is chosen: several training seeds judged on the chain's five jumps and Table 2
     handover_race: HandoverRaceConfig = HandoverRaceConfig()
+    #: the landing leg's ``settle.min_knee`` (rad; None: the landing's own): settled needs the knee
+    #: bent at least this, so the leg keeps its hand-over crouched for the next push-off while it
+    #: learns the disturbed touchdowns (:meth:`Params.robust_leg`; docs/experiments.md session 46)
+    landing_min_knee: float | None = None
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:
@@ -358,6 +362,10 @@ class RobustConfig:
                 n = getattr(getattr(self, f"timesteps_{prof}"), ph)
                 if n <= 0:
                     raise ConfigError(f"params.yaml: 'robust.timesteps_{prof}.{ph}' must be > 0, got {n}")
+        if self.landing_min_knee is not None and not self.landing_min_knee > 0:
+            raise ConfigError(
+                f"params.yaml: 'robust.landing_min_knee' must be > 0 rad or null, got {self.landing_min_knee}"
+            )
 
 
 @dataclass(frozen=True)
@@ -668,6 +676,18 @@ class Params:
     def base_leg(self, phase: str) -> Params:
         """These params without ``phase``'s fine-tune: what its first training leg runs on."""
         return self._with_phase(phase, dataclasses.replace(self.phase(phase), finetune=None))
+
+    def robust_leg(self, phase: str) -> Params:
+        """What ``phase``'s leg of the robust chain trains on: its fine-tune settings
+        (:meth:`finetune_leg`) and, for the landing, ``robust.landing_min_knee`` as its
+        ``settle.min_knee`` when set."""
+        leg = self.finetune_leg(phase)
+        knee = self.robust.landing_min_knee if self.robust is not None else None
+        if phase != "landing" or knee is None:
+            return leg
+        cfg = leg.phase(phase)
+        settle = dataclasses.replace(cfg.settle, min_knee=knee)
+        return leg._with_phase(phase, dataclasses.replace(cfg, settle=settle))
 
     def finetune_leg(self, phase: str) -> Params:
         """These params with ``phase``'s fine-tune settings in force (the fine-tune block kept, so

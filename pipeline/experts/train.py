@@ -87,6 +87,7 @@ def _robust_spec(params: Params, *, handover: bool = False) -> dict[str, Any] | 
         return None
     d = asdict(params.robust)
     del d["handover_race"]  # how the hand-over leg is chosen, not how a run trains (its meta says)
+    del d["landing_min_knee"]  # in the landing leg's own phase params (Params.robust_leg)
     if not handover:
         del d["handover_timesteps_smoke"], d["handover_timesteps_full"]
     return d
@@ -635,7 +636,7 @@ def train_robust_chain(
         src, dst = nominal / phase, legs[phase]
         done = int(json.loads((src / "meta.json").read_text())["timesteps"])
         total = done + params.robust_budget(phase)
-        leg = params.finetune_leg(phase)
+        leg = params.robust_leg(phase)
         if resume and _complete(dst, leg, phase, total, robust_leg=True):
             metas[phase] = json.loads((dst / "meta.json").read_text())
             continue
@@ -716,7 +717,7 @@ def _train_handover_leg(
     base, dst = out_dir / "pushoff" / HANDOVER_BASE, out_dir / "pushoff"
     done = int(json.loads((base / "meta.json").read_text())["timesteps"])
     total = done + timesteps
-    leg = params.finetune_leg("pushoff")
+    leg = params.robust_leg("pushoff")
     flags = {"repeat": True, "robust_leg": True, "handover": True}
     if resume and _complete(dst, leg, "pushoff", total, **flags):
         m = json.loads((dst / "meta.json").read_text())
