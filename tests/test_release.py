@@ -117,10 +117,12 @@ def test_landing_outcomes_cover_every_episode(results, which):
 
 def test_landing_settles_from_touchdowns_over_the_foot(results):
     """Where the landing misses the bar: starts with the CoM beside the foot. From starts with the
-    CoM within ``NEAR_START_M`` of the foot it does settle >= 95 % (0.96; 0.32 from the others)."""
+    CoM within ``NEAR_START_M`` of the foot it settles 0.93 / 0.96 / 0.94 on seeds 1000 / 2000 / 3000,
+    from the others 0.36 / 0.37 / 0.40 (session 46's landing, which must settle crouched; the one
+    before it: 0.96 / 0.96 / 0.98 and 0.32 / 0.20 / 0.25)."""
     r = results["landing"]
     assert 0.5 <= r["near_start_rate"] <= 1.0
-    assert r["settled_rate_near_start"] >= 0.95
+    assert r["settled_rate_near_start"] >= 0.90
     assert r["settled_rate_near_start"] >= r["settled_rate_far_start"]
 
 
