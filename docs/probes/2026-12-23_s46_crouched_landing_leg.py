@@ -5,7 +5,7 @@ knee (0.245 rad against the release's 0.366) and the later jumps fall (five jump
 and that 2M steps of `phases.landing.settle.min_knee` 0.3 *after* the +8M leg did not bring the crouch
 back. This probe trains the landing leg as `train_robust_chain` does (from the nominal landing in
 `models/release/nominal`, on the robust chain's touchdowns, validation on its hand-overs, the leg's own
-env seed) with `settle.min_knee` MIN_KNEE from its first step (settled needs q5 >= MIN_KNEE; the success
+env seed) with `settle.min_knee` MIN_KNEE (`robust.landing_min_knee`) from its first step (settled needs q5 >= MIN_KNEE; the success
 bonus paid in the share q5 / MIN_KNEE) and optionally the knee term's weight `phases.landing.weights.k`.
 The released push-off robust leg and flight are copied in (their training reads none of these knobs).
 
@@ -30,10 +30,13 @@ k_weight = float(sys.argv[4]) if len(sys.argv) > 4 and sys.argv[4] != "-" else N
 seed = int(sys.argv[5]) if len(sys.argv) > 5 else 0
 p = load_params("params.yaml")
 land = p.phases.landing
-land = dataclasses.replace(land, settle=dataclasses.replace(land.settle, min_knee=min_knee))
+# the knee rule as `robust.landing_min_knee` sets it (the leg's params hash is the same either way); the
+# first runs set `phases.landing.settle.min_knee` before that knob existed, with the same hashes
 if k_weight is not None:
     land = dataclasses.replace(land, weights={**land.weights, "k": k_weight})
-rob = dataclasses.replace(p.robust, timesteps_full=dataclasses.replace(p.robust.timesteps_full, landing=steps))
+rob = dataclasses.replace(
+    p.robust, timesteps_full=dataclasses.replace(p.robust.timesteps_full, landing=steps), landing_min_knee=min_knee
+)
 p = dataclasses.replace(p, robust=rob, phases=dataclasses.replace(p.phases, landing=land))
 for ph in ("pushoff", "flight"):
     dst = out / ph
