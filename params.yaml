@@ -238,8 +238,9 @@ robust:
   handover_race: {seeds: 3, stride: 1000, episodes: 100, seed: 6000, cycles: 5}
   # the landing leg settles only with the knee (q5) bent >= this (rad; its `settle.min_knee`, the success
   # bonus paid in the share q5 / this): its hand-over stays crouched for the next push-off while it learns
-  # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46): hands over at q5 0.36 as the
-  # release did, hard switching under Table 2 0.507 -> 0.557 / 0.547 on 2 training seeds, five jumps kept
+  # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46): hands over at q5 0.36, five jumps
+  # kept; hard switching under Table 2 (probe seeds) 0.557 / 0.547 with it, 0.507 / 0.543 without, training
+  # seeds 0 / 1: the gain over the last release is mostly the draw (docs/experiments.md)
   landing_min_knee: 0.3
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign

@@ -71,17 +71,19 @@ def test_the_landing_leg_alone_trains_on_a_crouched_settle(base):
     from pipeline.experts.train import params_hash
 
     on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, landing_min_knee=0.3))
+    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, landing_min_knee=None))
     assert on.robust_leg("landing").phase("landing").settle.min_knee == 0.3
-    assert base.robust_leg("landing").phase("landing").settle == base.phase("landing").settle
+    assert off.robust_leg("landing").phase("landing").settle == off.phase("landing").settle
+    assert on.phase("landing").settle.min_knee is None  # the nominal landing's rule is its own
     for ph in ("pushoff", "flight"):
-        assert on.robust_leg(ph) == dataclasses.replace(base.robust_leg(ph), robust=on.robust)
+        assert on.robust_leg(ph) == dataclasses.replace(off.robust_leg(ph), robust=on.robust)
         assert params_hash(on.robust_leg(ph), ph, robust_leg=True) == params_hash(
-            base.robust_leg(ph), ph, robust_leg=True
+            off.robust_leg(ph), ph, robust_leg=True
         )
     for ph in ("pushoff", "flight", "landing"):
-        assert params_hash(on, ph) == params_hash(base, ph)
+        assert params_hash(on, ph) == params_hash(off, ph)
     assert params_hash(on.robust_leg("landing"), "landing", robust_leg=True) != params_hash(
-        base.robust_leg("landing"), "landing", robust_leg=True
+        off.robust_leg("landing"), "landing", robust_leg=True
     )
 
 
