@@ -238,9 +238,10 @@ robust:
   handover_race: {seeds: 3, stride: 1000, episodes: 100, seed: 6000, cycles: 5}
   # the landing leg settles only with the knee (q5) bent >= this (rad; its `settle.min_knee`, the success
   # bonus paid in the share q5 / this): its hand-over stays crouched for the next push-off while it learns
-  # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46): hands over at q5 0.36, five jumps
-  # kept; hard switching under Table 2 (probe seeds) 0.557 / 0.547 with it, 0.507 / 0.543 without, training
-  # seeds 0 / 1: the gain over the last release is mostly the draw (docs/experiments.md)
+  # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46; the release's): at +4M no effect
+  # three training seeds show (hard, Table 2, probe seeds: 0.557 / 0.547 / 0.537 with it, 0.507 / 0.543 / 0.550
+  # without; five jumps 0.95 / 0.97 mean). Whether it keeps a longer leg crouched (+8M lost the crouch,
+  # session 45): not measured
   landing_min_knee: 0.3
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
