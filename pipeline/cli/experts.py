@@ -248,4 +248,4 @@ def restore_nominal_cmd(
     from pipeline.evaluation.release import NOMINAL_STAGES, restore_nominal
 
     for stage in restore_nominal(src):
-        console.print(f"{stage}: restored models/experts/{NOMINAL_STAGES[stage]} from {src} (up to date)")
+        console.print(f"{stage}: restored {EXPERTS_DIR}/{NOMINAL_STAGES[stage]} from {src} (up to date)")
