@@ -39,6 +39,14 @@ def test_loads(params):
             "'corrector.search.score' must be one of offset, success, got 'apex'",
         ),
         (lambda r: r["corrector"]["search"].__setitem__("top_k", 0), "'corrector.search.top_k' must be >= 1"),
+        (
+            lambda r: r["corrector"]["rl"].__setitem__("select", {"every": 0}),
+            "'corrector.rl.select.every' and 'episodes' must be >= 1",
+        ),
+        (
+            lambda r: r["corrector"]["rl"].__setitem__("select", {"episodes": 30, "seeds": 4}),
+            "unknown key 'corrector.rl.select.seeds'",
+        ),
     ],
 )
 def test_bad_params_name_the_key(raw, mutate, msg):

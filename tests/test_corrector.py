@@ -30,9 +30,11 @@ def jump(*args, check=True):
 
 @pytest.fixture(scope="module")
 def fast_params(tmp_path_factory):
-    """params.yaml with RL checkpoints every update (for the kill test)."""
+    """params.yaml with RL checkpoints every update and the validation after every update on 10
+    starts (for the kill test)."""
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
     raw["corrector"]["rl"]["checkpoint_every"] = 1
+    raw["corrector"]["rl"]["select"] = {"every": 1, "episodes": 10, "seed": 8000, "disturb_scale": 1.0}
     path = tmp_path_factory.mktemp("cparams") / "params.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return path
@@ -176,10 +178,43 @@ def test_rl_resumes_after_a_kill_and_moves_the_weights(bc_dir, tmp_path, fast_pa
     steps = [int(r.split(",")[1]) for r in (out / "curve.csv").read_text().splitlines()[1:]]
     assert steps == list(range(6400, 32001, 6400))
     assert not (out / "checkpoint").exists()
+    # the selection resumed with the run: the BC start once, then one score per rollout, then the last
+    seen = [t for t, _ in final["selected"]["validation"]]
+    assert seen == [0, *range(6400, 32001, 6400), 32000]
     w0 = load_corrector(bc_dir).model.policy.state_dict()
     w1 = load_corrector(out).model.policy.state_dict()
-    assert any(not np.allclose(w0[k].numpy(), w1[k].numpy()) for k in w0)
+    if final["selected"]["timesteps"] > 6400:  # a PPO update's corrector was kept
+        assert any(not np.allclose(w0[k].numpy(), w1[k].numpy()) for k in w0)
     np.testing.assert_array_equal(w0["features_extractor.obs_std"], w1["features_extractor.obs_std"])
+
+
+def test_rl_writes_the_corrector_best_on_validation(bc_dir, tmp_path):
+    """``corrector.rl.select``: the BC start and the corrector of every rollout are scored on the
+    validation chains; the folder written holds the best (the later one on a tie), and it scores what
+    its meta says when the evaluation's success rule runs it again."""
+    from pipeline.config import parse_params
+    from pipeline.corrector.net import load_corrector
+    from pipeline.experts.chain import chain_success
+
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["rl"]["select"] = {"every": 1, "episodes": 20, "seed": 8000, "disturb_scale": 1.0}
+    raw["corrector"]["rl"]["ppo"]["learning_rate"] = 0.01  # so the updates move the score
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    out = tmp_path / "rl"
+    jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+         "--timesteps", "19200", "--params", str(path))  # fmt: skip
+    sel = json.loads((out / "meta.json").read_text())["selected"]
+    seen, scores = zip(*sel["validation"], strict=True)
+    assert seen == (0, 6400, 12800, 19200, 19200)
+    best = max(scores)
+    assert sel["validation_success"] == pytest.approx(best)
+    assert sel["timesteps"] == seen[max(i for i, s in enumerate(scores) if s == best)]
+    params = parse_params(raw)
+    again = chain_success(load_experts(RELEASE), params, disturbance=Disturbance.table2(1.0),
+                          cycles=params.corrector.rl.cycles, episodes=20, seed=8000,
+                          corrector=load_corrector(out))  # fmt: skip
+    assert again == pytest.approx(best)
 
 
 @pytest.mark.parametrize("variant", ["teacher", "bc"])

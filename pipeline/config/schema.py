@@ -423,6 +423,30 @@ class CorrectorPPOConfig(PPOCore):
 
 
 @dataclass(frozen=True)
+class CorrectorSelectConfig:
+    """Keep the best corrector on a validation start set (``corrector.rl.select``; extension, issue
+    20; :class:`pipeline.corrector.rl.CorrectorOnValidation`): the BC start and then, every ``every``
+    PPO updates, the current deterministic corrector run ``episodes`` composed chains from starts of
+    seed ``seed`` (a stream no training or evaluation draws) with Table 2 errors x ``disturb_scale``,
+    ``corrector.rl.cycles`` jump cycles each; the corrector written is the one whose chains complete
+    their cycles most often (the BC start itself when no PPO update beats it). Training itself is
+    unchanged (the validation draws nothing from its generators)."""
+
+    every: int = 50
+    episodes: int = 300
+    seed: int = 8000
+    disturb_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.every < 1 or self.episodes < 1:
+            raise ConfigError("params.yaml: 'corrector.rl.select.every' and 'episodes' must be >= 1")
+        if self.disturb_scale < 0:
+            raise ConfigError(
+                f"params.yaml: 'corrector.rl.select.disturb_scale' must be >= 0, got {self.disturb_scale}"
+            )
+
+
+@dataclass(frozen=True)
 class RLConfig:
     timesteps_smoke: int
     timesteps_full: int
@@ -453,6 +477,8 @@ class RLConfig:
     critic_warmup_updates: int = 0
     lr_ramp_updates: int = 0
     lr_ramp_start: float = 0.1
+    #: keep the best corrector on validation starts, the BC start first (None: the last one)
+    select: CorrectorSelectConfig | None = None
 
     def __post_init__(self) -> None:
         if self.cycles < 1:

@@ -1,6 +1,7 @@
 """PPO fine-tuning of the BC corrector in :class:`pipeline.corrector.env.CorrectorEnv` (``corrector.rl``),
 on disturbed jump cycles; the folder it writes is described in :mod:`pipeline.corrector.bc`. It goes on from
-the BC weights (exploration from ``net.log_std_init``), resumes from its checkpoint, and saves through
+the BC weights (exploration from ``net.log_std_init``), keeps the best corrector on validation starts when
+``corrector.rl.select`` is set (the BC start among them), resumes from its checkpoint, and saves through
 :mod:`pipeline.io.artifacts` like the experts."""
 
 from __future__ import annotations
@@ -18,9 +19,10 @@ from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 from pipeline.config import TRANSITIONS, Params
 from pipeline.corrector.bc import corrector_meta
 from pipeline.corrector.env import CorrectorEnv
-from pipeline.corrector.net import make_corrector_ppo
+from pipeline.corrector.net import NetworkCorrector, make_corrector_ppo
 from pipeline.errors import JumpError
-from pipeline.experts.ppo import UpdateLogger, UpdateThreads, configure_torch
+from pipeline.experts.chain import chain_success
+from pipeline.experts.ppo import KeepBest, UpdateLogger, UpdateThreads, configure_torch
 from pipeline.io.artifacts import finish_run, resume_run, save_run
 from pipeline.task.disturbance import Disturbance
 
@@ -75,6 +77,43 @@ class KeepBC(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+
+class CorrectorOnValidation(KeepBest):
+    """The corrector's validation (``corrector.rl.select``; :class:`pipeline.experts.ppo.KeepBest`):
+    the current deterministic corrector (its meta ``meta``: windows, first cycle only, ...) runs
+    ``episodes`` composed chains of ``experts`` from starts of seed ``seed`` with Table 2 errors x
+    ``disturb_scale``, ``corrector.rl.cycles`` jump cycles each; the score is the share that
+    completes them (:func:`pipeline.experts.chain.chain_success`, the matrix's success rule). The BC
+    start is scored first, when a run starts (not again when it resumes), so PPO's corrector is
+    written only where it beats it."""
+
+    def __init__(self, experts: dict[int, Any], params: Params, meta: dict[str, Any]) -> None:
+        cfg = params.corrector.rl.select
+        if cfg is None:
+            raise JumpError("corrector.rl.select is not set")
+        super().__init__(cfg.every)
+        self.experts, self.params, self.cfg, self.meta = experts, params, cfg, meta
+        self.cycles = params.corrector.rl.cycles
+
+    def score(self) -> float:
+        return chain_success(
+            self.experts,
+            self.params,
+            disturbance=Disturbance.table2(self.cfg.disturb_scale),
+            cycles=self.cycles,
+            episodes=self.cfg.episodes,
+            seed=self.cfg.seed,
+            corrector=NetworkCorrector(self.model, self.meta),
+        )
+
+    def selection_meta(self) -> dict[str, Any]:
+        return {"episodes": self.cfg.episodes, "seed": self.cfg.seed,
+                "disturb_scale": self.cfg.disturb_scale, "cycles": self.cycles}  # fmt: skip
+
+    def _on_training_start(self) -> None:
+        if not self.history:  # the BC start, before PPO's first update
+            self.check()
 
 
 def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
@@ -138,6 +177,11 @@ def train_rl(
             )
         with torch.no_grad():  # BC fits the mean only: exploration starts at net.log_std_init
             model.policy.log_std.fill_(params.corrector.net.log_std_init)
+    best = None
+    if rl.select is not None:
+        best = CorrectorOnValidation(experts, params, meta)
+        if resume and (ckpt / KeepBest.STATE_FILE).exists():
+            best.load_state(ckpt)
     callbacks: list[BaseCallback] = [UpdateThreads(rl.ppo.update_threads)]
     if rl.critic_warmup_updates or rl.lr_ramp_updates:
         start = rl.lr_ramp_start if rl.lr_ramp_updates else 1.0
@@ -145,21 +189,31 @@ def train_rl(
                                 ramp=rl.lr_ramp_updates, start=start))  # fmt: skip
         meta.update(critic_warmup_updates=rl.critic_warmup_updates, lr_ramp_updates=rl.lr_ramp_updates,
                     lr_ramp_start=start)  # fmt: skip
+
+    def write_checkpoint(d: Path, *args: Any) -> None:
+        _write_rl(d, *args)
+        if best is not None:  # the selection so far: a resumed run selects over the whole run
+            best.save_state(d)
+
     cb = UpdateLogger(
         out_dir=out_dir,
         rows=rows,
         wall_offset=wall_offset,
         checkpoint_every=rl.checkpoint_every,
         meta=meta,
-        write=_write_rl,
+        write=write_checkpoint,
         progress=progress,
     )
     if total_timesteps > done:
+        # the selection scores before the checkpoint is written (so a checkpoint holds its score)
         model.learn(
             total_timesteps - done,
-            callback=[cb, *callbacks],
+            callback=[*([best] if best else []), cb, *callbacks],
             reset_num_timesteps=done == 0,
         )
+    if best is not None:
+        best.check()  # the last corrector competes too
+        meta["selected"] = best.restore()
     meta = {**meta, "timesteps": int(model.num_timesteps)}
     wall = cb.wall()
     finish_run(out_dir, lambda d: _write_rl(d, model, meta, rows, wall))

@@ -1,7 +1,9 @@
 """Judging a whole chain inside training (the robust chain's hand-over race,
-:func:`pipeline.experts.train._train_handover_leg`): the composed chain of three experts, hard switching,
-and the share of envs that complete their jump cycles: the matrix's success rule
-(:class:`pipeline.evaluation.matrix.CycleProbe`, a layer above), without its other figures."""
+:func:`pipeline.experts.train._train_handover_leg`; the corrector's selection,
+:class:`pipeline.corrector.rl.CorrectorOnValidation`): the composed chain of three experts (hard
+switching or a corrector), and the share of envs that complete their jump cycles: the matrix's
+success rule (:class:`pipeline.evaluation.matrix.CycleProbe`, a layer above), without its other
+figures."""
 
 from __future__ import annotations
 
@@ -40,13 +42,14 @@ def chain_success(
     cycles: int = 1,
     episodes: int = 100,
     seed: int = 0,
+    corrector: Any = None,
 ) -> float:
     """Share of ``episodes`` envs (seed ``seed``) whose composed chain (``experts``: {1: push-off,
-    2: flight, 3: landing}, hard switching, ``disturbance`` on each start; None: nominal) completes
-    ``cycles`` jump cycles without a fall: the matrix's success rule (``pipeline.evaluation.matrix``),
-    for judging a chain inside training."""
+    2: flight, 3: landing}, hard switching or ``corrector``, ``disturbance`` on each start; None:
+    nominal) completes ``cycles`` jump cycles without a fall: the matrix's success rule
+    (``pipeline.evaluation.matrix``), for judging a chain (or a corrector) inside training."""
     kw = {} if disturbance is None else {"disturbance": disturbance}
-    ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, **kw)
+    ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, corrector=corrector, **kw)
     probe = _Survival(episodes, cycles)
     rollout(ctl, [probe], max_steps=int(round(cycles * CYCLE_SECONDS / params.env.control_dt)))
     return float((probe.completed >= cycles).mean())

@@ -1,9 +1,10 @@
 """SB3 PPO as the experts and the corrector use it: the torch settings, the thread switch
-between collection and update, the per-update curve logger with its checkpoints, and the PPO
-factory for a params block."""
+between collection and update, the per-update curve logger with its checkpoints, keeping the best
+policy on a validation set, and the PPO factory for a params block."""
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -12,6 +13,7 @@ from typing import Any
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecNormalize
 
 from pipeline.config import PPOConfig
 from pipeline.io.artifacts import atomic_dir_write
@@ -45,6 +47,79 @@ class UpdateThreads(BaseCallback):
 
     def _on_step(self) -> bool:
         return True
+
+
+class KeepBest(BaseCallback):
+    """Keep the best policy on a validation set (the RL Zoo's practice), for the experts
+    (:class:`pipeline.experts.train.BestOnValidation`) and the corrector
+    (:class:`pipeline.corrector.rl.CorrectorOnValidation`) alike: every ``every`` PPO updates (at the
+    end of a rollout, before the update) :meth:`score` the current deterministic policy and keep a
+    copy of it and its observation statistics when the score is at least the best so far (a tie keeps
+    the later, longer-trained policy: a saturated validation would otherwise keep the first policy to
+    reach it). :meth:`restore` puts the best back at the end. The score must draw nothing from the
+    training generators."""
+
+    def __init__(self, every: int) -> None:
+        super().__init__()
+        self.every = every
+        self.updates = 0
+        self.best: dict[str, Any] | None = None
+        self.history: list[list[float]] = []
+
+    def score(self) -> float:
+        """The current policy's validation score (higher is better)."""
+        raise NotImplementedError
+
+    def selection_meta(self) -> dict[str, Any]:
+        """What the validation was (episodes, seed, ...), for the meta :meth:`restore` returns."""
+        return {}
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        self.updates += 1
+        if self.updates % self.every == 0:
+            self.check()
+
+    def check(self) -> float:
+        """Score the current policy; keep it if it is the best so far. Returns its score."""
+        venv = self.model.get_env()
+        rms = copy.deepcopy(venv.obs_rms) if isinstance(venv, VecNormalize) and venv.norm_obs else None
+        score = float(self.score())
+        self.history.append([int(self.num_timesteps), round(score, 4)])
+        if self.best is None or score >= self.best["score"]:  # ties: the later (longer-trained) policy
+            self.best = {
+                "score": score,
+                "timesteps": int(self.num_timesteps),
+                "policy": copy.deepcopy(self.model.policy.state_dict()),
+                "obs_rms": rms,
+            }
+        return score
+
+    def restore(self) -> dict[str, Any] | None:
+        """Put the best policy (and its observation statistics) back into the model; returns what
+        was selected (for the meta), or None when nothing was scored."""
+        if self.best is None:
+            return None
+        self.model.policy.load_state_dict(self.best["policy"])
+        venv = self.model.get_env()
+        if self.best["obs_rms"] is not None:
+            venv.obs_rms = self.best["obs_rms"]
+        return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
+                "validation": self.history, **self.selection_meta()}  # fmt: skip
+
+    STATE_FILE = "select.pt"
+
+    def save_state(self, d: Path) -> None:
+        """The selection so far (the best policy, its statistics, the scores) into a checkpoint."""
+        torch.save({"updates": self.updates, "best": self.best, "history": self.history}, d / self.STATE_FILE)
+
+    def load_state(self, d: Path) -> None:
+        """Go on with the selection a checkpoint holds (a resumed run selects over the whole run)."""
+        if (d / self.STATE_FILE).exists():
+            s = torch.load(d / self.STATE_FILE, weights_only=False)
+            self.updates, self.best, self.history = s["updates"], s["best"], s["history"]
 
 
 class UpdateLogger(BaseCallback):

@@ -15,6 +15,7 @@ An expert folder holds::
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import shutil
@@ -23,9 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from pipeline.config import PHASES, Params, check_phase
@@ -34,7 +33,7 @@ from pipeline.envs.phase_env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts.banks import make_bank, make_chain_bank
 from pipeline.experts.policy import Expert
-from pipeline.experts.ppo import UpdateLogger, UpdateThreads, configure_torch, make_ppo
+from pipeline.experts.ppo import KeepBest, UpdateLogger, UpdateThreads, configure_torch, make_ppo
 from pipeline.io.artifacts import (
     finish_run,
     read_curve,
@@ -126,36 +125,19 @@ def params_hash(
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
 
-class BestOnValidation(BaseCallback):
-    """Every ``every`` PPO updates (at the end of a rollout, before the update), run the current
-    deterministic policy on ``episodes`` validation episodes of ``phase`` (seed ``seed``, from
-    ``bank``) and keep a copy of the policy and its observation statistics when its success is at
-    least the best so far (``params.train.select``; a tie keeps the later, longer-trained policy: a
-    saturated validation would otherwise keep the first policy to reach it). Draws nothing from the
-    training generators."""
+class BestOnValidation(KeepBest):
+    """The experts' validation (``params.train.select``; :class:`pipeline.experts.ppo.KeepBest`):
+    the current deterministic policy runs ``episodes`` validation episodes of ``phase`` (seed
+    ``seed``, from ``bank``); its score is their success rate."""
 
     def __init__(
         self, phase: str, params: Params, cfg: Any, bank: np.ndarray | None, heading_frame: bool
     ) -> None:
-        super().__init__()
+        super().__init__(cfg.every)
         self.phase, self.params, self.cfg, self.bank = phase, params, cfg, bank
         self.heading_frame = heading_frame
-        self.updates = 0
-        self.best: dict[str, Any] | None = None
-        self.history: list[list[float]] = []
 
-    def _on_step(self) -> bool:
-        return True
-
-    def _on_rollout_end(self) -> None:
-        self.updates += 1
-        if self.updates % self.cfg.every == 0:
-            self.check()
-
-    def check(self) -> float:
-        """Score the current policy; keep it if it is the best so far. Returns its success."""
-        import copy
-
+    def score(self) -> float:
         from pipeline.experts.evaluate import phase_figures
 
         venv = self.model.get_env()
@@ -164,40 +146,10 @@ class BestOnValidation(BaseCallback):
         meta = {"phase": self.phase, "heading_frame": self.heading_frame}
         expert = Expert(self.model, rms, clip, eps, meta)
         r = phase_figures(self.phase, expert, self.params, self.cfg.episodes, self.cfg.seed, self.bank)
-        score = float(r["success_rate"])
-        self.history.append([int(self.num_timesteps), round(score, 4)])
-        if self.best is None or score >= self.best["score"]:  # ties: the later (longer-trained) policy
-            self.best = {
-                "score": score,
-                "timesteps": int(self.num_timesteps),
-                "policy": copy.deepcopy(self.model.policy.state_dict()),
-                "obs_rms": rms,
-            }
-        return score
+        return float(r["success_rate"])
 
-    def restore(self) -> dict[str, Any] | None:
-        """Put the best policy (and its observation statistics) back into the model; returns what
-        was selected (for the expert's meta), or None when nothing was scored."""
-        if self.best is None:
-            return None
-        self.model.policy.load_state_dict(self.best["policy"])
-        venv = self.model.get_env()
-        if self.best["obs_rms"] is not None:
-            venv.obs_rms = self.best["obs_rms"]
-        return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
-                "validation": self.history, "episodes": self.cfg.episodes, "seed": self.cfg.seed}  # fmt: skip
-
-    STATE_FILE = "select.pt"
-
-    def save_state(self, d: Path) -> None:
-        """The selection so far (the best policy, its statistics, the scores) into a checkpoint."""
-        torch.save({"updates": self.updates, "best": self.best, "history": self.history}, d / self.STATE_FILE)
-
-    def load_state(self, d: Path) -> None:
-        """Go on with the selection a checkpoint holds (a resumed run selects over the whole run)."""
-        if (d / self.STATE_FILE).exists():
-            s = torch.load(d / self.STATE_FILE, weights_only=False)
-            self.updates, self.best, self.history = s["updates"], s["best"], s["history"]
+    def selection_meta(self) -> dict[str, Any]:
+        return {"episodes": self.cfg.episodes, "seed": self.cfg.seed}
 
 
 class CurveLogger(UpdateLogger):
