@@ -316,6 +316,11 @@ corrector:
     critic_warmup_updates: 0
     lr_ramp_updates: 0
     lr_ramp_start: 0.1
+    # keep the best corrector on validation chains (pipeline.corrector.rl.CorrectorOnValidation): the BC
+    # start, then every `every` updates, `episodes` chains of seed `seed` (no training or evaluation draws
+    # it), Table 2 x disturb_scale, `cycles` cycles each; the one completing them most often is written.
+    # null: the last. Without it the RL corrector fell below its BC start on the matrix (0.613 vs 0.663).
+    select: {every: 50, episodes: 300, seed: 8000, disturb_scale: 1.0}
     checkpoint_every: 10
     ppo:
       n_steps: 64
