@@ -195,6 +195,13 @@ def release_corrector(src: Path, dst: Path) -> None:
         keys = ("seed", "max_correction", "extra_inputs", "epochs", "val_loss", "timesteps", "disturb_scale",
                 "imitation_weight", "success_bonus")  # fmt: skip
         figures = ", ".join(f"{k} {meta[k]}" for k in keys if k in meta)
+        sel = meta.get("selected")
+        if sel:  # corrector.rl.select: the policy written is the best on validation, not the last
+            n = len(sel["validation"])
+            figures += (f"; the policy of step {sel['timesteps']} (best of {n} on validation: "
+                        f"{sel['validation_success']:.3f} of {sel['episodes']} chains, seed {sel['seed']}, "
+                        f"Table 2 x {sel['disturb_scale']}, {sel['cycles']} cycles; the BC start "
+                        f"{sel['validation'][0][1]:.3f})")  # fmt: skip
         lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
     lines += [
         "",
