@@ -47,6 +47,7 @@ from pipeline.config import CYCLE_SECONDS, PHASE_NAMES, TRANSITIONS, VARIANTS, P
 from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
 from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
+from pipeline.experts.chain import Survival
 from pipeline.experts.policy import load_experts
 from pipeline.robot import state as S
 from pipeline.task.disturbance import NOMINAL, Disturbance
@@ -186,15 +187,14 @@ class CycleProbe:
     """The evaluation's bookkeeping over one rollout of N envs through ``cycles`` jump cycles
     (:func:`pipeline.control.rollout.rollout`): success, survival, apex per cycle, the first cycle's
     takeoff and landing points, the jumps across each switch and the mean correction per window.
-    An env is ``finished`` once it succeeded or failed; the probe is done when all are."""
+    Success, ``completed`` and ``finished`` are :class:`pipeline.experts.chain.Survival`'s (the rule,
+    defined there once); the probe is done when every env is finished."""
 
     def __init__(self, ctl: ComposedController, params: Params, *, cycles: int) -> None:
         n = ctl.n
         self.cycles = cycles
         self.eps = params.env.foot_contact_eps
-        self.finished = np.zeros(n, bool)  # finished (success or failure)
-        self.success = np.zeros(n, bool)
-        self.completed = np.zeros(n, np.int64)  # cycles completed (t31 window after a 3 -> 1 switch)
+        self.survival = Survival(n, cycles)
         self.in_cycle = np.zeros(n, np.int64)  # the cycle each env is in (0-based; 3 -> 1 switches seen)
         self.apex = np.full((n, cycles), np.nan)
         self.apex[:, 0] = ctl.state[:, S.H]
@@ -211,6 +211,21 @@ class CycleProbe:
         self.takeoff_angmom = np.full((n, cycles), np.nan)  # |L_xy| at each cycle's 1 -> 2 switch
         self.touchdown_offset = np.full((n, cycles), np.nan)  # |CoM - foot|_xy at its first touchdown
         self.handover_knee = np.full((n, cycles), np.nan)  # q5 at its 3 -> 1 switch
+
+    @property
+    def finished(self) -> np.ndarray:
+        """(n,) bool: succeeded or failed."""
+        return self.survival.finished
+
+    @property
+    def success(self) -> np.ndarray:
+        """(n,) bool: completed every cycle."""
+        return self.survival.success
+
+    @property
+    def completed(self) -> np.ndarray:
+        """(n,) cycles completed (the t31 window after a 3 -> 1 switch run in full)."""
+        return self.survival.completed
 
     def done(self) -> np.ndarray:
         return self.finished
@@ -255,10 +270,7 @@ class CycleProbe:
         self.in_cycle += (r.switched == 0) & live
         failed = live & (r.fall | r.blowup)
         self.fail_phase[failed] = r.phase[failed]
-        self.completed += live & ctl.cycle_done(r)
-        ok = live & (self.completed >= cycles)
-        self.success |= ok
-        self.finished |= failed | ok
+        self.survival.update(ctl, r)
 
 
 def _xy_stats(name: str, dxy: np.ndarray) -> dict[str, float]:

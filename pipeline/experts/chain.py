@@ -1,9 +1,9 @@
-"""Judging a whole chain inside training (the robust chain's hand-over race,
+"""The success rule of a jump chain, defined once (:class:`Survival`: the evaluation's
+:class:`pipeline.evaluation.matrix.CycleProbe` counts with it), and judging a whole chain inside
+training with it (:func:`chain_success`: the robust chain's hand-over race,
 :func:`pipeline.experts.train._train_handover_leg`; the corrector's selection,
 :class:`pipeline.corrector.rl.CorrectorOnValidation`): the composed chain of three experts (hard
-switching or a corrector), and the share of envs that complete their jump cycles: the matrix's
-success rule (:class:`pipeline.evaluation.matrix.CycleProbe`, a layer above), without its other
-figures."""
+switching or a corrector), and the share of envs that complete their jump cycles."""
 
 from __future__ import annotations
 
@@ -16,14 +16,22 @@ from pipeline.control.composed import ComposedController
 from pipeline.control.rollout import rollout
 
 
-class _Survival:
-    """Cycles each env's chain completes alive (:meth:`ComposedController.cycle_done`); an env is
-    finished when it falls, blows up or has completed ``cycles``. Done when every env is."""
+class Survival:
+    """Success over ``cycles`` jump cycles, per env of a rollout: an env has **succeeded** once it has
+    completed ``cycles`` cycles (:meth:`ComposedController.cycle_done`: the t31 window after a 3 -> 1
+    switch has run its full length) and **failed** when it falls or blows up before that; it is
+    ``finished`` either way (a fall at the step that completes the last cycle still counts as a
+    success). ``completed`` (n,) counts the cycles; done when every env is finished."""
 
     def __init__(self, n: int, cycles: int) -> None:
         self.cycles = cycles
         self.completed = np.zeros(n, np.int64)
         self.finished = np.zeros(n, bool)
+
+    @property
+    def success(self) -> np.ndarray:
+        """(n,) bool: completed every cycle."""
+        return self.completed >= self.cycles
 
     def update(self, ctl: Any, rec: Any) -> None:
         live = ~self.finished
@@ -50,6 +58,6 @@ def chain_success(
     (``pipeline.evaluation.matrix``), for judging a chain (or a corrector) inside training."""
     kw = {} if disturbance is None else {"disturbance": disturbance}
     ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, corrector=corrector, **kw)
-    probe = _Survival(episodes, cycles)
+    probe = Survival(episodes, cycles)
     rollout(ctl, [probe], max_steps=int(round(cycles * CYCLE_SECONDS / params.env.control_dt)))
-    return float((probe.completed >= cycles).mean())
+    return float(probe.success.mean())
