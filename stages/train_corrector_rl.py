@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from pipeline.config import CHAIN_DIR, load_params
-from pipeline.corrector.rl import train_rl
+from pipeline.corrector.rl import selection_line, train_rl
 from pipeline.experts.policy import load_experts
 
 
@@ -38,6 +38,8 @@ def main(params_path: str = "params.yaml") -> None:
     Path("reports/curves").mkdir(parents=True, exist_ok=True)
     shutil.copy(out / "curve.csv", "reports/curves/corrector_rl.csv")
     print(f"rl: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s ({meta['steps_per_s']:,.0f} steps/s)")
+    if line := selection_line(meta):
+        print(line)
 
 
 if __name__ == "__main__":

@@ -202,9 +202,10 @@ def test_rl_writes_the_corrector_best_on_validation(bc_dir, tmp_path):
     path = tmp_path / "params.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
     out = tmp_path / "rl"
-    jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
-         "--timesteps", "19200", "--params", str(path))  # fmt: skip
+    r = jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+             "--timesteps", "19200", "--params", str(path))  # fmt: skip
     sel = json.loads((out / "meta.json").read_text())["selected"]
+    assert f"kept the corrector of step {sel['timesteps']:,}" in r.stdout
     seen, scores = zip(*sel["validation"], strict=True)
     assert seen == (0, 6400, 12800, 19200, 19200)
     best = max(scores)

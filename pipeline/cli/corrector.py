@@ -88,7 +88,7 @@ def rl_cmd(
 ) -> None:
     """PPO fine-tuning of the corrector on disturbed jump cycles (Table 2 x corrector.rl.disturb_scale)."""
     from pipeline.config import load_params
-    from pipeline.corrector.rl import train_rl
+    from pipeline.corrector.rl import selection_line, train_rl
     from pipeline.experts.policy import load_experts
 
     p = load_params(params)
@@ -113,6 +113,8 @@ def rl_cmd(
         f"rl: {meta['timesteps']:,} steps in {meta['wall_s']:.0f} s "
         f"({meta['steps_per_s']:,.0f} steps/s) -> {out}"
     )
+    if line := selection_line(meta):
+        console.print(line)
 
 
 @app.command("release-corrector")

@@ -116,6 +116,16 @@ class CorrectorOnValidation(KeepBest):
             self.check()
 
 
+def selection_line(meta: dict[str, Any]) -> str | None:
+    """One line on which corrector a run kept (``meta["selected"]``), or None without a selection."""
+    sel = meta.get("selected")
+    if not sel:
+        return None
+    return (f"kept the corrector of step {sel['timesteps']:,}: validation {sel['validation_success']:.3f} "
+            f"(BC start {sel['validation'][0][1]:.3f}, last {sel['validation'][-1][1]:.3f}; "
+            f"{sel['episodes']} chains of seed {sel['seed']}, {sel['cycles']} cycles)")  # fmt: skip
+
+
 def _write_rl(d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall: float) -> None:
     """The RL corrector's files into the existing folder ``d``."""
     save_run(d, model, meta, rows, wall, RL_FIELDS)
