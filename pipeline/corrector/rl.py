@@ -174,7 +174,8 @@ def train_rl(
         meta["cycles"] = rl.cycles
     rows: list[dict[str, Any]] = []
     wall_offset, done = 0.0, 0
-    if resume and (ckpt / "model.zip").exists():
+    resumed = resume and (ckpt / "model.zip").exists()
+    if resumed:
         model, venv, rows, wall_offset, done = resume_run(ckpt, venv)
     else:
         model = make_corrector_ppo(venv, params, rl.seed)
@@ -190,7 +191,7 @@ def train_rl(
     best = None
     if rl.select is not None:
         best = CorrectorOnValidation(experts, params, meta)
-        if resume and (ckpt / KeepBest.STATE_FILE).exists():
+        if resumed:
             best.load_state(ckpt)
     callbacks: list[BaseCallback] = [UpdateThreads(rl.ppo.update_threads)]
     if rl.critic_warmup_updates or rl.lr_ramp_updates:
@@ -200,19 +201,15 @@ def train_rl(
         meta.update(critic_warmup_updates=rl.critic_warmup_updates, lr_ramp_updates=rl.lr_ramp_updates,
                     lr_ramp_start=start)  # fmt: skip
 
-    def write_checkpoint(d: Path, *args: Any) -> None:
-        _write_rl(d, *args)
-        if best is not None:  # the selection so far: a resumed run selects over the whole run
-            best.save_state(d)
-
     cb = UpdateLogger(
         out_dir=out_dir,
         rows=rows,
         wall_offset=wall_offset,
         checkpoint_every=rl.checkpoint_every,
         meta=meta,
-        write=write_checkpoint,
+        write=_write_rl,
         progress=progress,
+        extra=best.save_state if best is not None else None,  # a resumed run selects over the whole run
     )
     if total_timesteps > done:
         # the selection scores before the checkpoint is written (so a checkpoint holds its score)

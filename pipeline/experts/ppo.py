@@ -137,6 +137,7 @@ class UpdateLogger(BaseCallback):
         meta: the run's meta; ``timesteps`` is added at each checkpoint.
         write: fills a folder with the run's files (model, meta, curve, timing).
         progress: optional ``progress(timesteps, row)``.
+        extra: optional ``extra(folder)``: more state into each checkpoint (a selection's scores).
     """
 
     def __init__(
@@ -149,6 +150,7 @@ class UpdateLogger(BaseCallback):
         meta: dict[str, Any],
         write: Callable[[Path, Any, dict[str, Any], list[dict[str, Any]], float], None],
         progress: Any = None,
+        extra: Callable[[Path], None] | None = None,
     ) -> None:
         super().__init__()
         self.out_dir = out_dir
@@ -158,6 +160,7 @@ class UpdateLogger(BaseCallback):
         self.meta = meta
         self.write = write
         self.progress = progress
+        self.extra = extra
         self._t0 = time.perf_counter()
         self._t_last = self._t0
         self._steps_last = 0
@@ -200,9 +203,13 @@ class UpdateLogger(BaseCallback):
 
     def save_checkpoint(self) -> None:
         meta = {**self.meta, "timesteps": self.num_timesteps}
-        atomic_dir_write(
-            self.out_dir / "checkpoint", lambda d: self.write(d, self.model, meta, self.rows, self.wall())
-        )
+
+        def fill(d: Path) -> None:
+            self.write(d, self.model, meta, self.rows, self.wall())
+            if self.extra is not None:
+                self.extra(d)
+
+        atomic_dir_write(self.out_dir / "checkpoint", fill)
 
 
 def make_ppo(venv: Any, ppo: PPOConfig, seed: int) -> PPO:

@@ -15,7 +15,6 @@ An expert folder holds::
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 import shutil
@@ -140,8 +139,8 @@ class BestOnValidation(KeepBest):
     def score(self) -> float:
         from pipeline.experts.evaluate import phase_figures
 
-        venv = self.model.get_env()
-        rms = copy.deepcopy(venv.obs_rms) if isinstance(venv, VecNormalize) and venv.norm_obs else None
+        venv = self.model.get_env()  # its statistics read, not changed (KeepBest.check keeps a copy)
+        rms = venv.obs_rms if isinstance(venv, VecNormalize) and venv.norm_obs else None
         clip, eps = (venv.clip_obs, venv.epsilon) if isinstance(venv, VecNormalize) else (10.0, 1e-8)
         meta = {"phase": self.phase, "heading_frame": self.heading_frame}
         expert = Expert(self.model, rms, clip, eps, meta)
@@ -154,12 +153,10 @@ class BestOnValidation(KeepBest):
 
 class CurveLogger(UpdateLogger):
     """The experts' per-update curve (:class:`pipeline.experts.ppo.UpdateLogger`): wall clock, SPS,
-    the mean step reward, each reward term and the episode stats, plus SB3's own logger.
-    ``extra(dir)`` writes more state into each checkpoint folder (the selection's scores)."""
+    the mean step reward, each reward term and the episode stats, plus SB3's own logger."""
 
-    def __init__(self, *, extra: Any = None, **kw: Any) -> None:
-        super().__init__(write=self._write_checkpoint, **kw)
-        self.extra = extra
+    def __init__(self, **kw: Any) -> None:
+        super().__init__(write=save_expert_files, **kw)
 
     def make_row(self, stats: dict[str, Any], sps: float) -> dict[str, Any]:
         return {
@@ -180,13 +177,6 @@ class CurveLogger(UpdateLogger):
         ):
             self.logger.record(f"jump/{k}", stats[k])
         self.logger.record("jump/sps", sps)
-
-    def _write_checkpoint(
-        self, d: Path, model: PPO, meta: dict[str, Any], rows: list[dict[str, Any]], wall_s: float
-    ) -> None:
-        save_expert_files(d, model, meta, rows, wall_s)
-        if self.extra is not None:
-            self.extra(d)
 
 
 def save_expert_files(
