@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from pipeline.cli import PARAMS_OPT, app, console, user_errors, write_json
+from pipeline.cli import MAX_SEED, PARAMS_OPT, app, console, user_errors, write_json
 from pipeline.errors import JumpError
 
 
@@ -96,6 +96,60 @@ def evaluate_cmd(
         cycles=cycles,
     )
     console.print_json(json.dumps(res))
+    if out:
+        write_json(out, res)
+
+
+@app.command("compare")
+@user_errors
+def compare_cmd(
+    entries: list[str] = typer.Argument(
+        ...,
+        help="[LABEL=]CONTROLLER[:VARIANT[:CORRECTOR]], the first is the baseline; e.g. "
+        "release=models/release new=/tmp/chain new_rl=/tmp/chain:rl.",
+        show_default=False,
+    ),
+    condition: str = typer.Option(
+        "disturbed", help="nominal, disturbed (Table 2), disturbed_2x or nominal_5_cycles (the matrix's)."
+    ),
+    seeds: str = typer.Option(
+        "201,202,203", help="Comma-separated seed sets (none the pipeline trains or evaluates on by default)."
+    ),
+    episodes: int = typer.Option(100, help="Envs per seed set."),
+    out: Path | None = typer.Option(None, help="Write the comparison (JSON) here."),
+    params: Path = PARAMS_OPT,
+) -> None:
+    """Controllers on the same starts: success per seed set, and each one's difference from the first
+    with its paired standard error ("what changed")."""
+    from rich.table import Table
+
+    from pipeline.config import load_params
+    from pipeline.evaluation.compare import compare, format_table, parse_entry
+
+    try:
+        seed_list = [int(s) for s in seeds.split(",") if s.strip()]
+    except ValueError:
+        raise JumpError(f"--seeds must be comma-separated integers, got {seeds!r}") from None
+    bad = [s for s in seed_list if not 0 <= s <= MAX_SEED]
+    if bad:
+        raise JumpError(f"--seeds must be in 0 .. {MAX_SEED}, got {bad[0]}")
+    p = load_params(params)
+    parsed = [parse_entry(e) for e in entries]
+    res = compare(
+        parsed,
+        p,
+        condition=condition,
+        seeds=seed_list,
+        episodes=episodes,
+        progress=lambda label, s: console.print(f"[dim]{label}: seed {s} done[/]", highlight=False),
+    )
+    rows = format_table(res)
+    table = Table(title=f"{condition}, seeds {', '.join(map(str, seed_list))} x {episodes}")
+    for h in rows[0]:
+        table.add_column(h)
+    for r in rows[1:]:
+        table.add_row(*r)
+    console.print(table)
     if out:
         write_json(out, res)
 

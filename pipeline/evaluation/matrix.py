@@ -85,13 +85,16 @@ def evaluate(
     record: bool = False,
     corrector_dir: Path | None = None,
     cycles: int = 1,
+    outcomes: bool = False,
 ) -> dict[str, Any]:
     """One cell: ``episodes`` envs seeded ``seed`` run ``cycles`` jump cycles (``max_time`` s each at
     most) with one variant; returns the figures listed in the module docstring. ``record`` adds
     ``trajectory``: per control step, the top position (T, N, 3), height h (T, N), phase (T, N),
     final action and correction (T, N, 6), the MuJoCo qpos (T, N, 13) for rendering and ``live``
     (T, N; the env had neither finished nor fallen before the step), plus ``success`` (N,) and
-    ``points``: the foot's ``start_xy``, ``takeoff_xy`` and first ``land_xy`` (N, 2; NaN if none)."""
+    ``points``: the foot's ``start_xy``, ``takeoff_xy`` and first ``land_xy`` (N, 2; NaN if none).
+    ``outcomes`` adds ``success`` alone (a paired comparison's per-episode outcomes,
+    :mod:`pipeline.evaluation.compare`)."""
     if variant not in VARIANTS:
         raise JumpError(f"unknown variant {variant!r}; expected one of {', '.join(VARIANTS)}")
     if episodes <= 0:
@@ -180,6 +183,8 @@ def evaluate(
         out["trajectory"] = traj.arrays()
         out["success"] = success
         out["points"] = {"start_xy": start_xy, "takeoff_xy": takeoff_xy, "land_xy": land_xy}
+    elif outcomes:
+        out["success"] = success
     return out
 
 
