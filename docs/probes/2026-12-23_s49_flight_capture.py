@@ -2,7 +2,8 @@
 foot placed *ahead* of the CoM, at the capture point, at the price of a larger torso tilt. Session 40 loosened
 the tilt but still scored the foot under the CoM, where the flight already puts it (session 49: the foot
 trails the CoM along its velocity, along = -0.17 |v| + 0.03 m, while the capture point is +0.31 |v|).
-env CAPTURE=1 sets phases.flight.capture_point (r_c against CoM + v sqrt(z/g)); W_C=x its weight. The released robust flight goes on for FLIGHT_STEPS more PPO steps from the same
+env CAPTURE=1 sets phases.flight.capture_point (r_c against CoM + v sqrt(z/g)); W_C=x its weight; LOG_STD=x resets the loaded
+expert's exploration log std. The released robust flight goes on for FLIGHT_STEPS more PPO steps from the same
 takeoffs (its own start bank: the robust push-off's takeoffs of Table 2 x U(0, 1.5) crouches) with
 a sharper CoM-over-foot kernel (omega_c), a looser roll/pitch posture weight (k_rp) and the flight's
 success bar (its validation selection) at TILT deg; then the released robust landing goes on for
@@ -58,6 +59,17 @@ if os.environ.get("CAPTURE_REL", "1") == "1":  # the CoM's height above the *foo
         return self.com[:, :2] + self.com_vel[:, :2] * t[:, None] - self.foot[:, :2]
 
     Kinematics.capture_foot_xy = _capture_rel
+if "LOG_STD" in os.environ:  # wider exploration: the loaded expert's log std reset to this
+    import pipeline.experts.train as _tr
+
+    _load = _tr.PPO.load
+
+    def _load_wide(*a, **k):
+        model = _load(*a, **k)
+        model.policy.log_std.data.fill_(float(os.environ["LOG_STD"]))
+        return model
+
+    _tr.PPO.load = _load_wide
 seed = int(os.environ.get("SEED", 40))  # a probe stream: none of dvc repro's legs (seed 0: 0..6, race 1000 + 3 ...)
 
 if not (out / "pushoff" / "model.zip").exists():

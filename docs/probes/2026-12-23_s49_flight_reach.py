@@ -7,7 +7,12 @@ At T: the foot's offset from the CoM along the CoM's horizontal velocity, and th
 whose takeoff velocity is mostly fore-aft in the torso's frame (the grid moves the leg in the sagittal
 plane only). Printed: per bin of |v| the expert's along, the capture point |v| sqrt(h/g), and the largest
 along the grid reaches with the torso tilted at most 5 / 10 / 15 / 25 degrees.
+With env STRICT=2 only the knee rule below applies; with STRICT=1 a sequence counts at a tilt only if the torso stayed within it over the whole flight
+and the knee is at 0.15-1.0 rad at touchdown (the landing's range). With env PIECES=K (K > 0) the fixed targets are replaced by SAMPLES random sequences of K piecewise-constant
+targets (each piece T/K long; j2, j3, j5 uniform over their whole ranges): motions that tuck and swing the
+leg, which can turn a free body more than a fixed posture does.
 usage: python docs/probes/2026-12-23_s49_flight_reach.py [CONTROLLER] [SEEDS]"""
+import os
 import sys
 from pathlib import Path
 
@@ -64,9 +69,12 @@ gear = m.actuator_gear[:, 0].copy()
 j_lo, j_hi = m.jnt_range[1:, 0], m.jnt_range[1:, 1]
 com_id = m.sensor("com").adr[0]; foot_id = m.sensor("foot_pos").adr[0]; vel_id = m.sensor("comvel").adr[0]
 base = np.array([0.0, 0.0, 0.25, 0.0, 0.5, 0.25])  # the flight's touchdown pose (its joint targets)
+STRICT = int(os.environ.get("STRICT", "0"))
+PIECES = int(os.environ.get("PIECES", "0")); SAMPLES = int(os.environ.get("SAMPLES", "300"))
 grid = [(a, b, c) for a in (-0.6, -0.3, 0.0, 0.3, 0.6) for b in (-0.3, 0.0, 0.3, 0.6, 0.9, 1.2) for c in (0.2, 0.5, 0.9)]
 kp, kd = 800.0, 40.0
 out = []
+torso = m.body("torso").id
 for q, v, T, al_exp, A in rows:
     d.qpos[:] = q; d.qvel[:] = v; mujoco.mj_forward(m, d)
     R = d.xmat[m.body("torso").id].reshape(3, 3)
@@ -87,23 +95,37 @@ for q, v, T, al_exp, A in rows:
     mujoco.mj_forward(m, d)
     al_rep, tilt_rep = measure()
     best = {5: np.nan, 10: np.nan, 15: np.nan, 25: np.nan, 90: np.nan}
-    for a, b, c in grid:
-        tgt = base.copy(); tgt[1] = a; tgt[2] = b; tgt[4] = c
-        tgt = np.clip(tgt, j_lo, j_hi)
+    rs = np.random.default_rng(len(out))
+    if PIECES:
+        plans = []
+        for _ in range(SAMPLES):
+            seq = np.tile(base, (PIECES, 1))
+            seq[:, 1] = rs.uniform(j_lo[1], j_hi[1], PIECES)
+            seq[:, 2] = rs.uniform(j_lo[2], j_hi[2], PIECES)
+            seq[:, 4] = rs.uniform(j_lo[4], j_hi[4], PIECES)
+            plans.append(seq)
+    else:
+        plans = [np.clip(np.r_[base[:1], a, b, base[3], c, base[5]], j_lo, j_hi)[None] for a, b, c in grid]
+    for seq in plans:
         d.qpos[:] = q; d.qvel[:] = v; mujoco.mj_forward(m, d)
-        for _ in range(T):
+        peak = 0.0
+        for t in range(T):
+            tgt = seq[min(t * len(seq) // T, len(seq) - 1)]
             tau = kp * (tgt - d.qpos[7:]) - kd * d.qvel[6:]
             d.ctrl[:] = np.clip(tau / gear, -1, 1)
             mujoco.mj_step(m, d, nstep=sub)
+            peak = max(peak, np.degrees(np.arccos(np.clip(d.xmat[torso][8], -1, 1))))
         mujoco.mj_forward(m, d)
         al, tilt = measure()
+        if STRICT:  # the tilt over the whole flight, and a touchdown knee the landing knows
+            tilt = (peak if STRICT == 1 else tilt) if 0.15 <= d.qpos[7 + 4] <= 1.0 else 99.0
         for lim in best:
             if tilt <= lim:
                 best[lim] = np.nanmax([best[lim], al])
     h = 0.94  # the CoM's height above the foot at touchdown (mean, this chain)
     out.append((sp, al_exp, al_rep, tilt_rep, sp * np.sqrt(h / GRAVITY), best[5], best[10], best[15], best[25], best[90]))
 out = np.array(out)
-print(len(out), "fore-aft takeoffs flown on the grid of", len(grid))
+print(len(out), "fore-aft takeoffs flown on", f"{SAMPLES} random {PIECES}-piece target sequences" if PIECES else f"the grid of {len(grid)}")
 print("|v| bin  n   expert (replayed, its tilt)  capture  grid best at tilt <= 5 / 10 / 15 / 25 / any deg [share reaching the tilt]")
 for lo, hi in ((0, .4), (.4, .7), (.7, 1.0), (1.0, 9)):
     s = (out[:, 0] >= lo) & (out[:, 0] < hi)
