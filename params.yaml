@@ -243,6 +243,14 @@ robust:
   # without; five jumps 0.95 / 0.97 mean). Whether it keeps a longer leg crouched (+8M lost the crouch,
   # session 45): not measured
   landing_min_knee: 0.3
+  # the flight leg placing the foot ahead, at the capture point (null: the flight's fine-tune as it is;
+  # pipeline.config.schema.RobustFlightConfig: capture_point, omega_c, weight_c, posture_roll_pitch, the leg's
+  # max_tilt_deg bar, log_std reset). The foot lands behind the CoM (-0.16 |v|; capture point +0.31 |v|).
+  # Probe (docs/experiments.md session 49): the released flight +4M with {omega_c: 5, weight_c: 1.0,
+  # posture_roll_pitch: 3, max_tilt_deg: 25, log_std: -1.5} (foot along v -0.16 -> +0.07 |v|) and the landing
+  # +4M on its touchdowns: hard, Table 2 +0.065 +- 0.018 paired vs the same landing budget on the release's
+  # flight (600 starts), five jumps 0.98; not yet through dvc repro
+  flight: null
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

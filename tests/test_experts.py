@@ -553,3 +553,37 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
         RobustConfig(scale_max=1.5, handover_timesteps_full=-1)
     with pytest.raises(ConfigError, match="handover_race.seeds"):
         HandoverRaceConfig(seeds=0)
+
+
+def test_the_robust_flight_leg_explores_from_its_reset_log_std(tmp_path):
+    """``robust.flight``: the robust chain's flight leg goes on from the nominal flight with its
+    exploration reset to ``log_std`` (the released flight's is ~-2.9) and its own settings in its hash;
+    the push-off leg before it trains as without the knob."""
+    import dataclasses
+
+    from stable_baselines3 import PPO
+
+    from pipeline.config import PhaseBudget, RobustConfig, load_params
+    from pipeline.config.schema import RobustFlightConfig
+    from pipeline.experts.train import params_hash, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    fl = RobustFlightConfig(
+        omega_c=5.0, weight_c=1.0, posture_roll_pitch=3.0, max_tilt_deg=25.0, log_std=-1.5
+    )
+    rob = RobustConfig(scale_max=1.5, timesteps_smoke=budget, timesteps_full=budget, flight=fl)
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    metas = train_robust_chain(p, RELEASE, tmp_path / "chain", num_envs=10)
+    before = PPO.load(RELEASE / "flight" / "model.zip", device="cpu").policy.log_std.detach().numpy()
+    after = (
+        PPO.load(tmp_path / "chain" / "flight" / "model.zip", device="cpu").policy.log_std.detach().numpy()
+    )
+    assert before.max() < -2.0 and np.allclose(after, -1.5, atol=0.05)  # one PPO update after the reset
+    assert metas["flight"]["params_hash"] == params_hash(p.robust_leg("flight"), "flight", robust_leg=True)
+    off = dataclasses.replace(p, robust=dataclasses.replace(rob, flight=None))
+    assert metas["pushoff"]["params_hash"] == params_hash(
+        off.robust_leg("pushoff"), "pushoff", robust_leg=True
+    )
+    assert metas["flight"]["params_hash"] != params_hash(off.robust_leg("flight"), "flight", robust_leg=True)

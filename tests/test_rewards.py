@@ -100,7 +100,8 @@ def test_perfect_state_scores_one(params):
 
 
 def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
-    """``capture_point`` (flight): r_c is 1 with the foot at CoM + v sqrt(z / g), not under the CoM."""
+    """``capture_point`` (flight): r_c is 1 with the foot at CoM + v sqrt(h / g), h the CoM's height
+    above the foot, not under the CoM."""
     import dataclasses
 
     import numpy as np
@@ -110,11 +111,11 @@ def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
     from pipeline.task.rewards import reward_terms
 
     cfg = dataclasses.replace(params.phase("flight"), capture_point=True)
-    ahead = 0.8 * np.sqrt(1.0 / GRAVITY)  # 0.8 m/s forward, CoM 1 m up
+    ahead = 0.8 * np.sqrt(1.0 / GRAVITY)  # 0.8 m/s forward, CoM 1 m above the foot (in the air)
     kin = Kinematics(
-        top=np.array([[0.0, 0.0, 1.7], [0.0, 0.0, 1.7]]),
+        top=np.array([[0.0, 0.0, 1.8], [0.0, 0.0, 1.8]]),
         foot=np.array([[ahead, 0.0, 0.1], [0.0, 0.0, 0.1]]),  # placed ahead / under the CoM
-        com=np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]),
+        com=np.array([[0.0, 0.0, 1.1], [0.0, 0.0, 1.1]]),
         angmom=np.zeros((2, 3)),
         com_vel=np.array([[0.8, 0.0, -1.0], [0.8, 0.0, -1.0]]),
     )

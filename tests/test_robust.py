@@ -96,3 +96,47 @@ def test_a_landing_min_knee_must_be_positive(knee):
     raw["robust"]["landing_min_knee"] = knee
     with pytest.raises(ConfigError, match="robust.landing_min_knee"):
         parse_params(raw)
+
+
+def test_the_flight_leg_places_the_foot_at_the_capture_point(base):
+    """``robust.flight``: only the robust chain's flight leg scores the foot against the capture point,
+    with its own r_c kernel and weight, posture weight and tilt bar; the push-off's robust leg and every
+    nominal expert keep their hashes, the flight's and the landing's after it change."""
+    from pipeline.config.schema import RobustFlightConfig
+    from pipeline.experts.train import params_hash
+
+    fl = RobustFlightConfig(
+        omega_c=5.0, weight_c=1.0, posture_roll_pitch=3.0, max_tilt_deg=25.0, log_std=-1.5
+    )
+    on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, flight=fl))
+    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, flight=None))
+    leg = on.robust_leg("flight")
+    cfg, nominal = leg.phase("flight"), off.robust_leg("flight").phase("flight")
+    assert cfg.capture_point and not nominal.capture_point
+    assert cfg.omega["c"] == 5.0 and cfg.weights["c"] == 1.0 and cfg.posture_roll_pitch == 3.0
+    others = lambda w: {k: v for k, v in w.items() if k != "c"}  # noqa: E731
+    assert others(cfg.weights) == others(nominal.weights)
+    bar = base.phases.success.flight_max_tilt_deg
+    assert leg.phases.success.flight_max_tilt_deg == 25.0
+    assert off.robust_leg("flight").phases.success.flight_max_tilt_deg == bar
+    assert on.robust_leg("landing").phases == off.robust_leg("landing").phases  # the landing trains as before
+    for ph in ("pushoff", "flight", "landing"):
+        assert params_hash(on, ph) == params_hash(off, ph)  # the nominal experts
+    assert params_hash(on.robust_leg("pushoff"), "pushoff", robust_leg=True) == params_hash(
+        off.robust_leg("pushoff"), "pushoff", robust_leg=True
+    )
+    for ph in ("flight", "landing"):  # the flight is another one, and the landing learns from its touchdowns
+        assert params_hash(on.robust_leg(ph), ph, robust_leg=True) != params_hash(
+            off.robust_leg(ph), ph, robust_leg=True
+        )
+
+
+@pytest.mark.parametrize("key", ["omega_c", "weight_c", "posture_roll_pitch", "max_tilt_deg"])
+def test_a_robust_flight_setting_must_be_positive(key):
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["robust"]["flight"] = {key: 0.0}
+    with pytest.raises(ConfigError, match=f"robust.flight.{key}"):
+        parse_params(raw)

@@ -327,6 +327,30 @@ class HandoverRaceConfig:
 
 
 @dataclass(frozen=True)
+class RobustFlightConfig:
+    """The robust chain's flight leg placing the foot ahead (issue 20, deliverable 2; extension): r_c
+    scores the foot against the capture point (``capture_point``), with its own kernel ``omega_c`` and
+    weight ``weight_c``, a looser posture (``posture_roll_pitch``), the leg's own success bar
+    ``max_tilt_deg`` (its validation selection; the experts' report keeps ``phases.success``), and PPO's
+    exploration log std reset to ``log_std`` when the leg starts (the released flight's is ~-2.9: it
+    does not find the tuck-and-swing that brings the foot forward). None: the flight's own value.
+    Probe: docs/experiments.md session 49 (Table 2, hard switching, +0.065 +- 0.018 paired)."""
+
+    capture_point: bool = True
+    omega_c: float | None = None
+    weight_c: float | None = None
+    posture_roll_pitch: float | None = None
+    max_tilt_deg: float | None = None
+    log_std: float | None = None
+
+    def __post_init__(self) -> None:
+        for k in ("omega_c", "weight_c", "posture_roll_pitch", "max_tilt_deg"):
+            v = getattr(self, k)
+            if v is not None and not v > 0:
+                raise ConfigError(f"params.yaml: 'robust.flight.{k}' must be > 0 or null, got {v}")
+
+
+@dataclass(frozen=True)
 class RobustConfig:
     """Robust experts (issue 20; extension): Table 2 errors x U(0, ``scale_max``) on the push-off's
     crouches (``pipeline.task.disturbance``). In ``dvc repro`` the nominal legs train on them from the
@@ -350,6 +374,8 @@ class RobustConfig:
     #: bent at least this, so the leg keeps its hand-over crouched for the next push-off while it
     #: learns the disturbed touchdowns (:meth:`Params.robust_leg`; docs/experiments.md session 46)
     landing_min_knee: float | None = None
+    #: the flight leg's foot placement (None: the flight's fine-tune as it is); :class:`RobustFlightConfig`
+    flight: RobustFlightConfig | None = None
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:
@@ -705,9 +731,27 @@ class Params:
 
     def robust_leg(self, phase: str) -> Params:
         """What ``phase``'s leg of the robust chain trains on: its fine-tune settings
-        (:meth:`finetune_leg`) and, for the landing, ``robust.landing_min_knee`` as its
-        ``settle.min_knee`` when set."""
+        (:meth:`finetune_leg`); for the flight, ``robust.flight`` when set (r_c on the capture point,
+        its kernel and weight, the posture weight, the leg's own tilt bar); for the landing,
+        ``robust.landing_min_knee`` as its ``settle.min_knee`` when set."""
         leg = self.finetune_leg(phase)
+        fl = self.robust.flight if self.robust is not None else None
+        if phase == "flight" and fl is not None:
+            cfg = leg.phase(phase)
+            cfg = dataclasses.replace(
+                cfg,
+                capture_point=fl.capture_point,
+                omega=cfg.omega if fl.omega_c is None else {**cfg.omega, "c": fl.omega_c},
+                weights=cfg.weights if fl.weight_c is None else {**cfg.weights, "c": fl.weight_c},
+                posture_roll_pitch=(
+                    cfg.posture_roll_pitch if fl.posture_roll_pitch is None else fl.posture_roll_pitch
+                ),
+            )
+            leg = leg._with_phase(phase, cfg)
+            if fl.max_tilt_deg is not None:
+                success = dataclasses.replace(leg.phases.success, flight_max_tilt_deg=fl.max_tilt_deg)
+                leg = dataclasses.replace(leg, phases=dataclasses.replace(leg.phases, success=success))
+            return leg
         knee = self.robust.landing_min_knee if self.robust is not None else None
         if phase != "landing" or knee is None:
             return leg

@@ -78,12 +78,18 @@ _HASH_OPTIONAL = {
 }
 
 
-def _robust_spec(params: Params, *, handover: bool = False) -> dict[str, Any] | None:
+def _robust_spec(
+    params: Params, *, handover: bool = False, phase: str | None = None
+) -> dict[str, Any] | None:
     """``params.robust`` as an expert's hash names it: the hand-over leg's budgets only for that leg
-    (``handover``), so that the first three legs keep their hashes whatever it is; never its race."""
+    (``handover``), so that the first three legs keep their hashes whatever it is; never its race;
+    ``flight`` only when set and not for the push-off's robust leg (it trains before the flight: the
+    flight and everything after it do not)."""
     if params.robust is None:
         return None
     d = asdict(params.robust)
+    if d["flight"] is None or (phase == "pushoff" and not handover):
+        del d["flight"]
     del d["handover_race"]  # how the hand-over leg is chosen, not how a run trains (its meta says)
     del d["landing_min_knee"]  # in the landing leg's own phase params (Params.robust_leg)
     if not handover:
@@ -117,9 +123,9 @@ def params_hash(
     if params.train.raced(phase):  # only when on: unraced experts keep their hashes
         spec["race"] = asdict(params.train.race)
     if phase == "pushoff" and params.robust is not None and params.robust.scale_max > 0:
-        spec["robust"] = _robust_spec(params)  # only when on: nominal experts keep their hashes
+        spec["robust"] = _robust_spec(params, phase=phase)  # only when on: nominal experts keep their hashes
     if robust_leg:
-        spec["robust_leg"] = _robust_spec(params, handover=handover)
+        spec["robust_leg"] = _robust_spec(params, handover=handover, phase=phase)
     blob = json.dumps(spec, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:12]
 
@@ -413,12 +419,14 @@ def _train_leg(
     handover: bool = False,
     val_bank: np.ndarray | None = None,
     extra_meta: dict[str, Any] | None = None,
+    log_std: float | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
-    counter), else from scratch. ``repeat``: the push-off's repeat leg (its hash names ``repeat``);
-    ``robust_leg``: a leg of the robust chain (its hash names ``robust``; ``handover``: its hand-over
-    leg); ``extra_meta``: more keys for the expert's meta (a race's record)."""
+    counter; with ``log_std``, its exploration log std reset to that), else from scratch. ``repeat``:
+    the push-off's repeat leg (its hash names ``repeat``); ``robust_leg``: a leg of the robust chain
+    (its hash names ``robust``; ``handover``: its hand-over leg); ``extra_meta``: more keys for the
+    expert's meta (a race's record)."""
     configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -449,6 +457,8 @@ def _train_leg(
             stats = VecNormalize.load(str(init_from / "vecnormalize.pkl"), venv.venv)
             venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
         model = PPO.load(init_from / "model.zip", env=venv, device="cpu")
+        if log_std is not None:  # wider exploration from here (robust.flight.log_std)
+            model.policy.log_std.data.fill_(log_std)
         model.set_random_seed(seed)
         rows = read_curve(init_from / "curve.csv")
         wall_offset = read_wall_s(init_from)
@@ -604,6 +614,7 @@ def train_robust_chain(
             robust_leg=True,
             val_bank=val,
             extra_meta={"robust_from": str(src)},
+            log_std=rob.flight.log_std if phase == "flight" and rob.flight is not None else None,
         )
     if handover > 0:
         cb = progress("pushoff") if progress is not None else None

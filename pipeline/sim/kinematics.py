@@ -29,10 +29,10 @@ class Kinematics:
         return self.com[:, :2] - self.foot[:, :2]
 
     def capture_foot_xy(self) -> np.ndarray:
-        """Horizontal offset of the capture point p_CoM + v_CoM sqrt(z_CoM / g) from the foot site,
-        (N, 2) m (r_c's error with ``capture_point``; the base's velocity is not known here, so the
-        CoM's is required)."""
+        """Horizontal offset of the capture point p_CoM + v_CoM sqrt(h / g) from the foot site, h the
+        CoM's height above the foot (what it is at touchdown, also in the air), (N, 2) m (r_c's error
+        with ``capture_point``; the base's velocity is not known here, so the CoM's is required)."""
         if self.com_vel is None:
             raise ValueError("capture_foot_xy needs the CoM velocity (Kinematics.com_vel)")
-        t = np.sqrt(np.maximum(self.com[:, 2], 0.0) / GRAVITY)
+        t = np.sqrt(np.maximum(self.com[:, 2] - self.foot[:, 2], 0.0) / GRAVITY)
         return self.com[:, :2] + self.com_vel[:, :2] * t[:, None] - self.foot[:, :2]
