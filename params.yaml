@@ -243,6 +243,12 @@ robust:
   # without; five jumps 0.95 / 0.97 mean). Whether it keeps a longer leg crouched (+8M lost the crouch,
   # session 45): not measured
   landing_min_knee: 0.3
+  # the landing leg ends its window slower than this (m/s; its `settle.max_speed`; null: the landing's own 0.3).
+  # The 3 -> 1 guard hands over at the first |v| < transitions.settle_speed after settle_min_time, so what a
+  # robust landing has not slowed by then the next push-off inherits (session 50: |v_xy| 0.15-0.20 m/s at the
+  # hand-over behind the capture-point flight, five jumps 0.74-0.81; 0.1 here: 0.85 -> 0.90 with the hand-over
+  # leg, and 0.93 -> 0.97 with settle_min_time 0.8, docs/experiments.md session 50). Not yet through dvc repro
+  landing_max_speed: null
   # the flight leg placing the foot ahead, at the capture point (null: the flight's fine-tune as it is;
   # pipeline.config.schema.RobustFlightConfig: capture_point, omega_c, weight_c, posture_roll_pitch, the leg's
   # max_tilt_deg bar, log_std reset). The foot lands behind the CoM (-0.16 |v|; capture point +0.31 |v|).

@@ -64,17 +64,25 @@ def test_a_negative_scale_is_refused(base):
         parse_params(raw)
 
 
-def test_the_landing_leg_alone_trains_on_a_crouched_settle(base):
-    """``robust.landing_min_knee``: the robust chain's landing leg settles only with the knee bent
-    (its ``settle.min_knee``, so its params hash names it); the push-off and flight legs and every
-    nominal expert keep their params and hashes, so they are not retrained for it."""
+@pytest.mark.parametrize(
+    ("knob", "field", "value"),
+    [("landing_min_knee", "min_knee", 0.3), ("landing_max_speed", "max_speed", 0.1)],
+)
+def test_the_landing_leg_alone_trains_on_its_own_settle_rule(base, knob, field, value):
+    """``robust.landing_min_knee`` / ``robust.landing_max_speed``: the robust chain's landing leg settles
+    only with the knee bent / only slower (its ``settle.min_knee`` / ``settle.max_speed``, so its params
+    hash names it); the push-off and flight legs and every nominal expert keep their params and hashes,
+    so they are not retrained for it."""
     from pipeline.experts.train import params_hash
 
-    on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, landing_min_knee=0.3))
-    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, landing_min_knee=None))
-    assert on.robust_leg("landing").phase("landing").settle.min_knee == 0.3
-    assert off.robust_leg("landing").phase("landing").settle == off.phase("landing").settle
-    assert on.phase("landing").settle.min_knee is None  # the nominal landing's rule is its own
+    on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, **{knob: value}))
+    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, **{knob: None}))
+    assert getattr(on.robust_leg("landing").phase("landing").settle, field) == value
+    nominal = getattr(off.phase("landing").settle, field)  # the knob changes its field only
+    on_settle = on.robust_leg("landing").phase("landing").settle
+    off_settle = off.robust_leg("landing").phase("landing").settle
+    assert off_settle == dataclasses.replace(on_settle, **{field: nominal})
+    assert getattr(on.phase("landing").settle, field) != value  # the nominal landing's rule is its own
     for ph in ("pushoff", "flight"):
         assert on.robust_leg(ph) == dataclasses.replace(off.robust_leg(ph), robust=on.robust)
         assert params_hash(on.robust_leg(ph), ph, robust_leg=True) == params_hash(
@@ -87,14 +95,15 @@ def test_the_landing_leg_alone_trains_on_a_crouched_settle(base):
     )
 
 
-@pytest.mark.parametrize("knee", [0.0, -0.3])
-def test_a_landing_min_knee_must_be_positive(knee):
+@pytest.mark.parametrize("knob", ["landing_min_knee", "landing_max_speed"])
+@pytest.mark.parametrize("value", [0.0, -0.3])
+def test_a_landing_settle_override_must_be_positive(knob, value):
     from pipeline.config import load_raw, parse_params
     from pipeline.errors import ConfigError
 
     raw = load_raw(ROOT / "params.yaml")
-    raw["robust"]["landing_min_knee"] = knee
-    with pytest.raises(ConfigError, match="robust.landing_min_knee"):
+    raw["robust"][knob] = value
+    with pytest.raises(ConfigError, match=f"robust.{knob}"):
         parse_params(raw)
 
 

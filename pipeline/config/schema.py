@@ -374,6 +374,10 @@ class RobustConfig:
     #: bent at least this, so the leg keeps its hand-over crouched for the next push-off while it
     #: learns the disturbed touchdowns (:meth:`Params.robust_leg`; docs/experiments.md session 46)
     landing_min_knee: float | None = None
+    #: the landing leg's ``settle.max_speed`` (m/s; None: the landing's own): it ends its window slower, so
+    #: the 3 -> 1 guard hands the next push-off a robot nearer rest (:meth:`Params.robust_leg`;
+    #: docs/experiments.md session 50)
+    landing_max_speed: float | None = None
     #: the flight leg's foot placement (None: the flight's fine-tune as it is); :class:`RobustFlightConfig`
     flight: RobustFlightConfig | None = None
 
@@ -391,6 +395,11 @@ class RobustConfig:
         if self.landing_min_knee is not None and not self.landing_min_knee > 0:
             raise ConfigError(
                 f"params.yaml: 'robust.landing_min_knee' must be > 0 rad or null, got {self.landing_min_knee}"
+            )
+        if self.landing_max_speed is not None and not self.landing_max_speed > 0:
+            raise ConfigError(
+                f"params.yaml: 'robust.landing_max_speed' must be > 0 m/s or null, "
+                f"got {self.landing_max_speed}"
             )
 
 
@@ -733,7 +742,8 @@ class Params:
         """What ``phase``'s leg of the robust chain trains on: its fine-tune settings
         (:meth:`finetune_leg`); for the flight, ``robust.flight`` when set (r_c on the capture point,
         its kernel and weight, the posture weight, the leg's own tilt bar); for the landing,
-        ``robust.landing_min_knee`` as its ``settle.min_knee`` when set."""
+        ``robust.landing_min_knee`` as its ``settle.min_knee`` and ``robust.landing_max_speed`` as its
+        ``settle.max_speed``, each when set."""
         leg = self.finetune_leg(phase)
         fl = self.robust.flight if self.robust is not None else None
         if phase == "flight" and fl is not None:
@@ -752,11 +762,15 @@ class Params:
                 success = dataclasses.replace(leg.phases.success, flight_max_tilt_deg=fl.max_tilt_deg)
                 leg = dataclasses.replace(leg, phases=dataclasses.replace(leg.phases, success=success))
             return leg
-        knee = self.robust.landing_min_knee if self.robust is not None else None
-        if phase != "landing" or knee is None:
+        rob = self.robust
+        if phase != "landing" or rob is None:
+            return leg
+        over = {"min_knee": rob.landing_min_knee, "max_speed": rob.landing_max_speed}
+        over = {k: v for k, v in over.items() if v is not None}
+        if not over:
             return leg
         cfg = leg.phase(phase)
-        settle = dataclasses.replace(cfg.settle, min_knee=knee)
+        settle = dataclasses.replace(cfg.settle, **over)
         return leg._with_phase(phase, dataclasses.replace(cfg, settle=settle))
 
     def finetune_leg(self, phase: str) -> Params:

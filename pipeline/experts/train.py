@@ -91,7 +91,8 @@ def _robust_spec(
     if d["flight"] is None or (phase == "pushoff" and not handover):
         del d["flight"]
     del d["handover_race"]  # how the hand-over leg is chosen, not how a run trains (its meta says)
-    del d["landing_min_knee"]  # in the landing leg's own phase params (Params.robust_leg)
+    # in the landing leg's own phase params (Params.robust_leg)
+    del d["landing_min_knee"], d["landing_max_speed"]
     if not handover:
         del d["handover_timesteps_smoke"], d["handover_timesteps_full"]
     return d
