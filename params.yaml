@@ -228,7 +228,9 @@ robust:
   # models/chain/pushoff/robust/, the flight's takeoffs come from it). A push-off that never met a retrained
   # landing's hand-overs lost the later jumps; 1.5M steps of this leg took them back on 2 of 3 training seeds
   # (0.87-0.89 -> 0.96-0.98; the third 0.78-0.86, docs/experiments.md 2026-12-22 session 44). Behind a
-  # landing trained +8M it did not (five jumps 0.44 without it, 0.28-0.47 with it on 3 seeds; session 45), so 0 here
+  # landing trained +8M it did not (five jumps 0.44 without it, 0.28-0.47 with it on 3 seeds; session 45), so 0 here.
+  # Behind `flight` below (session 50 dvc repro): five jumps 0.74 without it, 0.81 with it, 0.91 with it and
+  # landing_max_speed 0.1 (docs/experiments.md)
   handover_timesteps_smoke: 0
   handover_timesteps_full: 0
   # how that leg is chosen (one draw in three lost the later jumps, session 44): `seeds` runs (env seeds
@@ -247,7 +249,9 @@ robust:
   # The 3 -> 1 guard hands over at the first |v| < transitions.settle_speed after settle_min_time, so what a
   # robust landing has not slowed by then the next push-off inherits (session 50: |v_xy| 0.15-0.20 m/s at the
   # hand-over behind the capture-point flight, five jumps 0.74-0.81; 0.1 here: 0.85 -> 0.90 with the hand-over
-  # leg, and 0.93 -> 0.97 with settle_min_time 0.8, docs/experiments.md session 50). Not yet through dvc repro
+  # leg, and 0.93 -> 0.97 with settle_min_time 0.8, docs/experiments.md session 50). Through dvc repro with
+  # `flight` and the hand-over leg on: hard 0.980 / Table 2 0.610 / 2x 0.210 / five jumps 0.913, rl 0.993 / 0.593 /
+  # 0.180 / 0.933 (the release: 0.987 / 0.527 / 0.147 / 0.977, rl 0.980 / 0.647 / 0.213 / 0.973): not released
   landing_max_speed: null
   # the flight leg placing the foot ahead, at the capture point (null: the flight's fine-tune as it is;
   # pipeline.config.schema.RobustFlightConfig: capture_point, omega_c, weight_c, posture_roll_pitch, the leg's
@@ -255,7 +259,9 @@ robust:
   # Probe (docs/experiments.md session 49): the released flight +4M with {omega_c: 5, weight_c: 1.0,
   # posture_roll_pitch: 3, max_tilt_deg: 25, log_std: -1.5} (foot along v -0.16 -> +0.07 |v|) and the landing
   # +4M on its touchdowns: hard, Table 2 +0.065 +- 0.018 paired vs the same landing budget on the release's
-  # flight (600 starts), five jumps 0.98; not yet through dvc repro
+  # flight (600 starts), five jumps 0.98. Through dvc repro (session 50; flight leg 4M from the nominal flight):
+  # hard Table 2 0.527 -> 0.620, five jumps 0.977 -> 0.743 (the landing hands over still moving, see
+  # landing_max_speed); with the hand-over leg rl Table 2 0.710, five jumps 0.81-0.83. Not released
   flight: null
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
