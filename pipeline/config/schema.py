@@ -745,7 +745,10 @@ class Params:
         ``robust.landing_min_knee`` as its ``settle.min_knee`` and ``robust.landing_max_speed`` as its
         ``settle.max_speed``, each when set."""
         leg = self.finetune_leg(phase)
-        fl = self.robust.flight if self.robust is not None else None
+        rob = self.robust
+        if rob is None:
+            return leg
+        fl = rob.flight
         if phase == "flight" and fl is not None:
             cfg = leg.phase(phase)
             cfg = dataclasses.replace(
@@ -762,8 +765,7 @@ class Params:
                 success = dataclasses.replace(leg.phases.success, flight_max_tilt_deg=fl.max_tilt_deg)
                 leg = dataclasses.replace(leg, phases=dataclasses.replace(leg.phases, success=success))
             return leg
-        rob = self.robust
-        if phase != "landing" or rob is None:
+        if phase != "landing":
             return leg
         over = {"min_knee": rob.landing_min_knee, "max_speed": rob.landing_max_speed}
         over = {k: v for k, v in over.items() if v is not None}
