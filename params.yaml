@@ -261,7 +261,10 @@ robust:
   # +4M on its touchdowns: hard, Table 2 +0.065 +- 0.018 paired vs the same landing budget on the release's
   # flight (600 starts), five jumps 0.98. Through dvc repro (session 50; flight leg 4M from the nominal flight):
   # hard Table 2 0.527 -> 0.620, five jumps 0.977 -> 0.743 (the landing hands over still moving, see
-  # landing_max_speed); with the hand-over leg rl Table 2 0.710, five jumps 0.81-0.83. Not released
+  # landing_max_speed); with the hand-over leg rl Table 2 0.710, five jumps 0.81-0.83. Not released.
+  # All of it + transitions.settle_min_time 0.8 (docs/probes/2026-12-24_s51_seed1.patch, session 51), full dvc
+  # repro per training seed, hard / rl: seed 0 Table 2 0.497 / 0.617, five jumps 0.983 / 0.977; seed 1 0.753 /
+  # 0.803, five jumps 0.933 / 0.907 (kept unreleased in models/candidates/2026-12-24_seed1)
   flight: null
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
