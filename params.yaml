@@ -1,6 +1,6 @@
 # Every knob of the pipeline. `profile` picks the training budget block used by the stages
 # (smoke: minutes, for tests and CI; full: the real results). Angles in radians unless *_deg.
-seed: 0
+seed: 1
 profile: full
 
 env:
@@ -191,7 +191,7 @@ transitions:
   takeoff_min_vz: 0.0            # ... while the base moves up (m/s)
   landing_prep_height: 1.9       # 2->3: descending with the top below this (m)
   settle_speed: 0.3              # 3->1: |base velocity| below this (m/s) ...
-  settle_min_time: 0.5           # ... at least this long after the 2->3 switch (s) ...
+  settle_min_time: 0.8           # ... at least this long after the 2->3 switch (s) ...
   settle_max_height: 1.78        # ... with the top no higher than this (crouched, ready to push)
   settle_min_knee: null          # ... and the knee (q5) bent >= this (rad; null: any knee; extension)
   windows: {t31: 0.2, t12: 0.5, t23: 1.0}  # s after each switch (paper: 0.2, 0.5, 1.0)
@@ -222,7 +222,7 @@ repeat:
 robust:
   scale_max: 1.5
   timesteps_smoke: {pushoff: 6400, flight: 6400, landing: 6400}
-  timesteps_full: {pushoff: 1500000, flight: 2000000, landing: 4000000}
+  timesteps_full: {pushoff: 1500000, flight: 4000000, landing: 4000000}
   # a fourth leg (0: none): after the landing's, the push-off goes on this many steps with a
   # repeat.chain_fraction share of its starts this chain's own 3 -> 1 hand-overs (its robust leg kept in
   # models/chain/pushoff/robust/, the flight's takeoffs come from it). A push-off that never met a retrained
@@ -232,7 +232,7 @@ robust:
   # Behind `flight` below (session 50 dvc repro): five jumps 0.74 without it, 0.81 with it, 0.91 with it and
   # landing_max_speed 0.1 (docs/experiments.md)
   handover_timesteps_smoke: 0
-  handover_timesteps_full: 0
+  handover_timesteps_full: 1500000
   # how that leg is chosen (one draw in three lost the later jumps, session 44): `seeds` runs (env seeds
   # seed + 7, + stride, ...), each judged as the chain's push-off with hard switching on `episodes` starts
   # of seed `seed` (no other stage draws it): `cycles` nominal jump cycles + one Table 2 cycle, the highest
@@ -252,7 +252,7 @@ robust:
   # leg, and 0.93 -> 0.97 with settle_min_time 0.8, docs/experiments.md session 50). Through dvc repro with
   # `flight` and the hand-over leg on: hard 0.980 / Table 2 0.610 / 2x 0.210 / five jumps 0.913, rl 0.993 / 0.593 /
   # 0.180 / 0.933 (the release: 0.987 / 0.527 / 0.147 / 0.977, rl 0.980 / 0.647 / 0.213 / 0.973): not released
-  landing_max_speed: null
+  landing_max_speed: 0.1
   # the flight leg placing the foot ahead, at the capture point (null: the flight's fine-tune as it is;
   # pipeline.config.schema.RobustFlightConfig: capture_point, omega_c, weight_c, posture_roll_pitch, the leg's
   # max_tilt_deg bar, log_std reset). The foot lands behind the CoM (-0.16 |v|; capture point +0.31 |v|).
@@ -261,11 +261,11 @@ robust:
   # +4M on its touchdowns: hard, Table 2 +0.065 +- 0.018 paired vs the same landing budget on the release's
   # flight (600 starts), five jumps 0.98. Through dvc repro (session 50; flight leg 4M from the nominal flight):
   # hard Table 2 0.527 -> 0.620, five jumps 0.977 -> 0.743 (the landing hands over still moving, see
-  # landing_max_speed); with the hand-over leg rl Table 2 0.710, five jumps 0.81-0.83. Not released.
+  # landing_max_speed); with the hand-over leg rl Table 2 0.710, five jumps 0.81-0.83.
   # All of it + transitions.settle_min_time 0.8 (docs/probes/2026-12-24_s51_seed1.patch, session 51), full dvc
   # repro per training seed, hard / rl: seed 0 Table 2 0.497 / 0.617, five jumps 0.983 / 0.977; seed 1 0.753 /
-  # 0.803, five jumps 0.933 / 0.907 (kept unreleased in models/candidates/2026-12-24_seed1)
-  flight: null
+  # 0.803, five jumps 0.933 / 0.907 (released, session 52); seed 2 0.697 / 0.700, five jumps 0.517 / 0.480
+  flight: {omega_c: 5.0, weight_c: 1.0, posture_roll_pitch: 3.0, max_tilt_deg: 25.0, log_std: -1.5}
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.

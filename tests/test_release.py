@@ -28,12 +28,17 @@ def test_release_folder_is_complete():
     for ph in ("pushoff", "flight", "landing"):
         for f in ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv"):
             assert (RELEASE / ph / f).exists(), (ph, f)
-        # flight and landing: the hand-overs they start from; the robust push-off starts from crouches
-        assert (RELEASE / ph / "start_bank.npz").exists() == (ph != "pushoff"), ph
         meta = json.loads((RELEASE / ph / "meta.json").read_text())
         assert meta["phase"] == ph and meta["timesteps"] > 0
-        # the robust chain: each expert went on from the nominal one (train_robust)
-        assert meta["robust_from"] == f"models/experts/{ph}", ph
+        # flight and landing: the hand-overs they start from; the robust push-off starts from crouches,
+        # and with a hand-over leg (robust.handover_timesteps_*) also from the chain's own 3 -> 1 hand-overs
+        handover_leg = ph == "pushoff" and "handovers_of" in meta
+        assert (RELEASE / ph / "start_bank.npz").exists() == (ph != "pushoff" or handover_leg), ph
+        # the robust chain: each expert went on from the nominal one (train_robust); a hand-over leg
+        # went on from the push-off's robust leg
+        assert meta["robust_from"] == (
+            "models/chain/pushoff/robust" if handover_leg else f"models/experts/{ph}"
+        ), ph
     # the nominal crouch-trained push-off, then its repeat leg (nominal), then the robust leg
     crouch = json.loads((RELEASE / "pushoff_crouch/meta.json").read_text())
     pushoff = json.loads((RELEASE / "pushoff/meta.json").read_text())
