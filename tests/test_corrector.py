@@ -317,7 +317,8 @@ def test_critic_warmup_keeps_the_bc_actor_then_ramps(bc_dir, tmp_path):
     from pipeline.corrector.net import load_corrector
 
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
-    raw["corrector"]["rl"].update(critic_warmup_updates=2, lr_ramp_updates=4, lr_ramp_start=0.1)
+    # select: null writes the last policy (with it, a run this short may keep its BC start)
+    raw["corrector"]["rl"].update(critic_warmup_updates=2, lr_ramp_updates=4, lr_ramp_start=0.1, select=None)
     params = tmp_path / "params.yaml"
     params.write_text(yaml.safe_dump(raw, sort_keys=False))
     w0 = load_corrector(bc_dir).model.policy.state_dict()

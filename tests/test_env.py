@@ -359,7 +359,10 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 
     root = RELEASE if chain == "release" else RELEASE / "nominal"
     p = params if chain == "release" else dataclasses.replace(params, robust=None)
-    made = make_bank(phase, p, root / upstream)
+    up = root / upstream
+    if (up / "robust" / "model.zip").exists():  # a hand-over leg went on from it: the takeoffs are its
+        up = up / "robust"
+    made = make_bank(phase, p, up)
     released = load_bank(root / phase)
     assert_same_bank(made.states, released.states, atol=1e-3)  # measured: 6.7e-5 across CPUs
     if phase == "landing":
@@ -368,18 +371,33 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 
 
 def test_released_pushoff_bank_is_what_the_released_chain_hands_over(params):
-    """Provenance of the nominal push-off's bank (its repeat leg; the robust push-off trains from
-    crouches alone and has none): the nominal chain (crouch-trained push-off, flight, landing) run
-    again hands over 3 -> 1 in exactly the released states."""
-    from pipeline.envs.bank import bank_path, load_bank
+    """Provenance of the nominal push-off's bank (its repeat leg): the nominal chain (crouch-trained
+    push-off, flight, landing) run again hands over 3 -> 1 in exactly the released states."""
+    from pipeline.envs.bank import load_bank
     from pipeline.experts.banks import make_chain_bank
 
     nominal = RELEASE / "nominal"
-    assert not bank_path(RELEASE / "pushoff").exists()
     p = dataclasses.replace(params, robust=None)
     made = make_chain_bank(p, nominal / "pushoff_crouch", nominal / "flight", nominal / "landing")
     released = load_bank(nominal / "pushoff")
     assert_same_bank(made.states, released.states, atol=0.05)  # three experts in a row: 8.5e-3
+    assert released.meta["source_phase"] == "landing"
+
+
+def test_released_handover_bank_is_what_the_released_robust_chain_hands_over(params):
+    """The robust push-off's bank, where its hand-over leg (``robust.handover_timesteps_*``) trained on
+    the chain's own 3 -> 1 hand-overs: the push-off's robust leg (``pushoff/robust``), the flight and the
+    landing of the release run again hand over in the released states; without that leg, no bank."""
+    from pipeline.envs.bank import bank_path, load_bank
+    from pipeline.experts.banks import make_chain_bank
+
+    leg = RELEASE / "pushoff" / "robust"
+    if not (leg / "model.zip").exists():
+        assert not bank_path(RELEASE / "pushoff").exists()
+        return
+    made = make_chain_bank(params, leg, RELEASE / "flight", RELEASE / "landing")
+    released = load_bank(RELEASE / "pushoff")
+    assert_same_bank(made.states, released.states, atol=0.05)
     assert released.meta["source_phase"] == "landing"
 
 

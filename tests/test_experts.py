@@ -514,7 +514,7 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
     )
     p = dataclasses.replace(p, profile="smoke", robust=rob)
     chain = tmp_path / "chain"
-    metas = train_robust_chain(p, RELEASE, chain, num_envs=10)
+    metas = train_robust_chain(p, RELEASE, chain, seed=p.seed, num_envs=10)
     leg1 = json.loads((chain / "pushoff" / "robust" / "meta.json").read_text())
     assert metas["pushoff"]["timesteps"] == leg1["timesteps"] + 640
     assert metas["pushoff"]["robust_from"] == str(chain / "pushoff" / "robust")
@@ -557,8 +557,8 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
 
 def test_the_robust_flight_leg_explores_from_its_reset_log_std(tmp_path):
     """``robust.flight``: the robust chain's flight leg goes on from the nominal flight with its
-    exploration reset to ``log_std`` (the released flight's is ~-2.9) and its own settings in its hash;
-    the push-off leg before it trains as without the knob."""
+    exploration reset to ``log_std`` (the released nominal flight's is ~-2.6) and its own settings in its
+    hash; the push-off leg before it trains as without the knob."""
     import dataclasses
 
     from stable_baselines3 import PPO
@@ -575,8 +575,9 @@ def test_the_robust_flight_leg_explores_from_its_reset_log_std(tmp_path):
     )
     rob = RobustConfig(scale_max=1.5, timesteps_smoke=budget, timesteps_full=budget, flight=fl)
     p = dataclasses.replace(p, profile="smoke", robust=rob)
-    metas = train_robust_chain(p, RELEASE, tmp_path / "chain", num_envs=10)
-    before = PPO.load(RELEASE / "flight" / "model.zip", device="cpu").policy.log_std.detach().numpy()
+    nominal = RELEASE / "nominal"  # what train_robust goes on from
+    metas = train_robust_chain(p, nominal, tmp_path / "chain", num_envs=10)
+    before = PPO.load(nominal / "flight" / "model.zip", device="cpu").policy.log_std.detach().numpy()
     after = (
         PPO.load(tmp_path / "chain" / "flight" / "model.zip", device="cpu").policy.log_std.detach().numpy()
     )

@@ -19,6 +19,7 @@ import yaml
 from pipeline.config import PHASES, Params
 from pipeline.errors import JumpError
 from pipeline.experts.evaluate import APEX_TOLERANCE, SUCCESS_BAR, evaluate_expert_seeds
+from pipeline.experts.train import HANDOVER_BASE
 from pipeline.io.artifacts import TIMING_FILE, read_wall_s
 
 FILES = ("model.zip", "vecnormalize.pkl", "meta.json", "curve.csv", "start_bank.npz", "timing.json")
@@ -106,9 +107,15 @@ def release_experts(
             raise JumpError(f"no trained expert at {src / phase}")
     dst.mkdir(parents=True, exist_ok=True)
     results: dict[str, Any] = {}
-    for name in (*PHASES, *EXTRA):
-        home = src if name in PHASES else Path(extra_src or src)
+    # the push-off's robust leg, where a hand-over leg went on from it (robust.handover_timesteps_*):
+    # the flight's bank is its takeoffs, and the push-off's bank the hand-overs of it, the flight and
+    # the landing, so the release keeps it for their provenance
+    leg = f"pushoff/{HANDOVER_BASE}"
+    for name in (*PHASES, *EXTRA, leg):
+        home = Path(extra_src or src) if name in EXTRA else src
         if not (home / name / "model.zip").exists():
+            if name == leg and (dst / name).is_dir():
+                shutil.rmtree(dst / name)  # the previous release's leg; this push-off has none
             continue
         (dst / name).mkdir(exist_ok=True)
         for f in FILES:
@@ -131,7 +138,9 @@ def release_experts(
         "went on from it, also from the 3 -> 1 hand-overs. With `robust.scale_max` > 0 (`meta.json`:",
         "`robust_from`) each expert then went on in chain order (`jump train-robust`): the push-off from",
         "crouches with Table 2 errors x U(0, scale_max), the flight from its takeoffs (`start_bank.npz`),",
-        "the landing from those flights' touchdowns.",
+        "the landing from those flights' touchdowns. With a hand-over leg (`robust.handover_timesteps_*`)",
+        "the push-off went on once more, also from the chain's own 3 -> 1 hand-overs (its `start_bank.npz`);",
+        "`pushoff/robust/` is the leg before it, whose takeoffs the flight's bank holds.",
         "",
         "Timesteps are the expert's in all; wall and steps/s are its last leg's (a robust leg's: the",
         "steps it went on for, from `finetune_from_timesteps`).",
@@ -203,11 +212,14 @@ def release_corrector(src: Path, dst: Path) -> None:
                         f"Table 2 x {sel['disturb_scale']}, {sel['cycles']} cycles; the BC start "
                         f"{sel['validation'][0][1]:.3f})")  # fmt: skip
         lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
+    # BC's seed is the pipeline's (params `seed`), the one the harvest drew its windows with
+    bc_seed = json.loads((src / "bc" / "meta.json").read_text()).get("seed", "?")
     lines += [
         "",
         "The RL corrector trained on push-off starts with Table 2 disturbances x U(disturb_scale) from the",
-        "seed above; the search labels of BC came from seeds 50000+, the harvest from seed 0. Evaluation",
-        "seeds (params evaluate.seeds: 1, 2, 3) are none of these: no evaluated start was seen in training.",
+        f"seed above; the search labels of BC came from seeds 50000+, the harvest from seed {bc_seed}.",
+        "Evaluation seeds (params evaluate.seeds: 1, 2, 3) are none of these: no evaluated start was seen",
+        "in training.",
     ]
     (dst / "MODEL_CARD.md").write_text("\n".join(lines) + "\n")
     write_corrector_evaluation(dst)
