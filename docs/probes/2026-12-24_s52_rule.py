@@ -32,8 +32,10 @@ def main(cand: Path, out: Path) -> None:
             for cond in CONDITIONS:
                 w = np.stack([outcomes(entry, params, condition=cond, seed=s, episodes=100) for s in SEEDS])
                 res[f"{name}/{variant}/{cond}"] = w
-                print(f"{name:8s} {variant:4s} {cond:17s} {' / '.join(f'{x:.2f}' for x in w.mean(1))} ({w.mean():.3f})",
-                      flush=True)
+                print(
+                    f"{name:8s} {variant:4s} {cond:17s} {' / '.join(f'{x:.2f}' for x in w.mean(1))} ({w.mean():.3f})",
+                    flush=True,
+                )
     np.savez(out / "outcomes.npz", **res)
     d = (res["run5/hard/disturbed"].astype(int) + res["run5/rl/disturbed"]) - (
         res["release/hard/disturbed"].astype(int) + res["release/rl/disturbed"]
@@ -42,7 +44,9 @@ def main(cand: Path, out: Path) -> None:
     print(f"1. score gain {gain:+.3f} ± {se:.3f} (paired): {'pass' if gain > 2 * se else 'FAIL'}")
     for v in ("hard", "rl"):
         p = res[f"run5/{v}/nominal_5_cycles"].mean()
-        print(f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866 needed), pool with the 900 earlier starts by hand")
+        print(
+            f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866 needed), pool with the 900 earlier starts by hand"
+        )
         print(f"3. nominal {v}: {res[f'run5/{v}/nominal'].mean():.3f} (>= 0.97 needed)")
 
 
