@@ -1,4 +1,6 @@
-"""Session 52's rule (docs/experiments.md): run 5 against the release on seeds 401-403, each under its own params.
+"""Session 52's rule (docs/experiments.md): run 5 against the release on seeds 401-403.
+
+Each chain runs under its own params.
 
 Usage: python docs/probes/2026-12-24_s52_rule.py CAND_DIR OUT_DIR
 CAND_DIR is models/candidates/2026-12-24_seed1/outs.tar.gz extracted (its params.yaml and models/).
@@ -32,10 +34,8 @@ def main(cand: Path, out: Path) -> None:
             for cond in CONDITIONS:
                 w = np.stack([outcomes(entry, params, condition=cond, seed=s, episodes=100) for s in SEEDS])
                 res[f"{name}/{variant}/{cond}"] = w
-                print(
-                    f"{name:8s} {variant:4s} {cond:17s} {' / '.join(f'{x:.2f}' for x in w.mean(1))} ({w.mean():.3f})",
-                    flush=True,
-                )
+                per_seed = " / ".join(f"{x:.2f}" for x in w.mean(1))
+                print(f"{name:8s} {variant:4s} {cond:17s} {per_seed} ({w.mean():.3f})", flush=True)
     np.savez(out / "outcomes.npz", **res)
     d = (res["run5/hard/disturbed"].astype(int) + res["run5/rl/disturbed"]) - (
         res["release/hard/disturbed"].astype(int) + res["release/rl/disturbed"]
@@ -44,9 +44,7 @@ def main(cand: Path, out: Path) -> None:
     print(f"1. score gain {gain:+.3f} ± {se:.3f} (paired): {'pass' if gain > 2 * se else 'FAIL'}")
     for v in ("hard", "rl"):
         p = res[f"run5/{v}/nominal_5_cycles"].mean()
-        print(
-            f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866 needed), pool with the 900 earlier starts by hand"
-        )
+        print(f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866 needed; pooled by hand with 900 earlier starts)")
         print(f"3. nominal {v}: {res[f'run5/{v}/nominal'].mean():.3f} (>= 0.97 needed)")
 
 
