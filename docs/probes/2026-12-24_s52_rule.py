@@ -44,7 +44,7 @@ def main(cand: Path, out: Path) -> None:
     print(f"1. score gain {gain:+.3f} ± {se:.3f} (paired): {'pass' if gain > 2 * se else 'FAIL'}")
     for v in ("hard", "rl"):
         p = res[f"run5/{v}/nominal_5_cycles"].mean()
-        print(f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866 needed; pooled by hand with 900 earlier starts)")
+        print(f"2. five jumps {v} on 401-403: {p:.3f} (>= 0.866; pool with 900 more by hand)")
         print(f"3. nominal {v}: {res[f'run5/{v}/nominal'].mean():.3f} (>= 0.97 needed)")
 
 
