@@ -359,9 +359,11 @@ def test_released_banks_are_what_the_released_upstream_expert_hands_over(params,
 
     root = RELEASE if chain == "release" else RELEASE / "nominal"
     p = params if chain == "release" else dataclasses.replace(params, robust=None)
+    from pipeline.experts.train import HANDOVER_BASE
+
     up = root / upstream
-    if (up / "robust" / "model.zip").exists():  # a hand-over leg went on from it: the takeoffs are its
-        up = up / "robust"
+    if (up / HANDOVER_BASE / "model.zip").exists():  # a hand-over leg went on from it: the takeoffs are its
+        up = up / HANDOVER_BASE
     made = make_bank(phase, p, up)
     released = load_bank(root / phase)
     assert_same_bank(made.states, released.states, atol=1e-3)  # measured: 6.7e-5 across CPUs
@@ -390,8 +392,9 @@ def test_released_handover_bank_is_what_the_released_robust_chain_hands_over(par
     landing of the release run again hand over in the released states; without that leg, no bank."""
     from pipeline.envs.bank import bank_path, load_bank
     from pipeline.experts.banks import make_chain_bank
+    from pipeline.experts.train import HANDOVER_BASE
 
-    leg = RELEASE / "pushoff" / "robust"
+    leg = RELEASE / "pushoff" / HANDOVER_BASE
     if not (leg / "model.zip").exists():
         assert not bank_path(RELEASE / "pushoff").exists()
         return

@@ -11,6 +11,7 @@ import json
 import pytest
 
 from pipeline.experts.evaluate import evaluate_expert
+from pipeline.experts.train import HANDOVER_BASE
 from tests.conftest import RELEASE
 
 pytestmark = pytest.mark.integration
@@ -37,7 +38,7 @@ def test_release_folder_is_complete():
         # the robust chain: each expert went on from the nominal one (train_robust); a hand-over leg
         # went on from the push-off's robust leg
         assert meta["robust_from"] == (
-            "models/chain/pushoff/robust" if handover_leg else f"models/experts/{ph}"
+            f"models/chain/pushoff/{HANDOVER_BASE}" if handover_leg else f"models/experts/{ph}"
         ), ph
     # the nominal crouch-trained push-off, then its repeat leg (nominal), then the robust leg
     crouch = json.loads((RELEASE / "pushoff_crouch/meta.json").read_text())
