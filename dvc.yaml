@@ -507,6 +507,7 @@ stages:
       - corrector.search
       - corrector.net.max_correction
       - evaluate.max_time
+      - evaluate.corrector_windows
       - sweep
     outs:
       - reports/sweep.json:

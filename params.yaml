@@ -366,6 +366,11 @@ evaluate:
   seeds: [1, 2, 3]
   max_time: 6.0
   record_envs: 20         # trajectories kept for the report (seed 1, nominal and Table 2)
+  # the windows the trained correctors (bc, rl) act in here, among those they were trained in
+  # (corrector.windows); null: all of them. t23 off: the rl corrector's first-landing corrections cost
+  # the later jumps (fresh seeds 1101-1203: five jumps 0.953 against 0.900 with t23, hard 0.943; Table 2
+  # 0.803 against 0.805; session 53, docs/experiments.md). Training is not changed by it.
+  corrector_windows: [start, t12]
 
 # The chain set beside this one (issue 20, deliverable 6; DVC stage evaluate_ablation ->
 # reports/ablation.json, shown by the report): `variants` of the experts in `controller` (its correctors

@@ -384,15 +384,19 @@ def test_a_first_cycle_corrector_leaves_the_later_cycles_to_hard_switching(param
     assert (after == 0) == first_cycle_only
 
 
-def test_unknown_corrector_window_is_refused_at_load(tmp_path):
+@pytest.mark.parametrize("block", ["corrector", "evaluate"])
+def test_unknown_corrector_window_is_refused_at_load(tmp_path, block):
+    """``corrector.windows`` (where it trains) and ``evaluate.corrector_windows`` (where it acts when
+    evaluated) name windows among CORRECTOR_WINDOWS; a wrong name is one clear error at load."""
     from pipeline.config import load_params
     from pipeline.errors import ConfigError
 
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
-    raw["corrector"]["windows"] = ["start", "t13"]
+    key = "windows" if block == "corrector" else "corrector_windows"
+    raw[block][key] = ["start", "t13"]
     path = tmp_path / "params.yaml"
     path.write_text(yaml.safe_dump(raw, sort_keys=False))
-    with pytest.raises(ConfigError, match="corrector.windows"):
+    with pytest.raises(ConfigError, match=f"{block}.{key}"):
         load_params(path)
 
 

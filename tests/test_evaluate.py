@@ -164,3 +164,38 @@ def test_the_nominal_disturbance_draws_nothing(params):
     q3, v3 = Disturbance.table2([0.5, 1.5]).apply([np.random.default_rng(i) for i in range(3)], q, v, params)
     assert Disturbance.table2([0.5, 1.5]).scale == (0.5, 1.5)
     assert not np.array_equal(q3, q) and not np.array_equal(v3, v)
+
+
+def _masked(params, windows):
+    import dataclasses
+
+    ev = dataclasses.replace(params.evaluate, corrector_windows=windows)
+    return dataclasses.replace(params, evaluate=ev)
+
+
+def test_the_evaluation_masks_a_trained_corrector_to_evaluate_corrector_windows(params, tmp_path):
+    """``evaluate.corrector_windows``: the released rl corrector (trained in start, t12, t23) acts in
+    the listed windows of its own only, exactly as the same network whose meta names those windows;
+    null gives its own; the teacher is not masked."""
+    import shutil
+
+    from pipeline.evaluation.matrix import evaluate
+
+    rl = RELEASE / "corrector" / "rl"
+    trained = json.loads((rl / "meta.json").read_text())["windows"]
+    assert trained == ["start", "t12", "t23"]
+    kw = dict(variant="rl", disturbance=Disturbance.table2(1.0), episodes=16, seed=21)
+    own = evaluate(RELEASE, _masked(params, None), **kw)
+    masked = evaluate(RELEASE, _masked(params, ("start", "t31", "t12")), **kw)  # t31: not its own
+    assert own["corrector_windows"] == trained and masked["corrector_windows"] == ["start", "t12"]
+    t23 = [f"correction_t23_j{j}" for j in range(1, 7)]
+    assert sum(own[k] for k in t23) > 0 and sum(masked[k] for k in t23) == 0
+    copy = tmp_path / "rl"
+    shutil.copytree(rl, copy)
+    meta = json.loads((copy / "meta.json").read_text())
+    (copy / "meta.json").write_text(json.dumps({**meta, "windows": ["start", "t12"]}))
+    same = evaluate(RELEASE, _masked(params, None), corrector_dir=copy, **kw)
+    for k in ("success_rate", "apex_m_mean", "landing_x_m_mean", *t23, "correction_t12_j3"):
+        assert same[k] == masked[k], k
+    teacher = evaluate(RELEASE, _masked(params, ("start",)), **{**kw, "variant": "teacher", "episodes": 4})
+    assert teacher["corrector_windows"] == ["start", "t31", "t12", "t23"]

@@ -597,6 +597,20 @@ class EvaluateConfig:
     max_time: float
     #: envs whose trajectories the matrix keeps (first seed; nominal and Table 2) for the report
     record_envs: int = 20
+    #: the windows a trained corrector (bc, rl) acts in when evaluated: those of its own (its meta's
+    #: ``windows``, where it was trained) that this lists; None: all of its own. Training is not
+    #: changed by it (session 53: the rl corrector trained in start, t12, t23 and deployed without t23)
+    corrector_windows: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        wins = self.corrector_windows
+        if wins is not None and (
+            any(w not in CORRECTOR_WINDOWS for w in wins) or not wins or len(set(wins)) != len(wins)
+        ):
+            raise ConfigError(
+                "params.yaml: 'evaluate.corrector_windows' must be null or distinct names among "
+                f"{', '.join(CORRECTOR_WINDOWS)}, got {list(wins)}"
+            )
 
 
 @dataclass(frozen=True)

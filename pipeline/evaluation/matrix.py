@@ -33,7 +33,9 @@ Figures per cell (variant x condition):
 Variants: ``hard`` (no corrector), ``teacher`` (the BC labels themselves as the corrector, an
 oracle: the search label in the start's window, found on copies of these very starts, and the ramp
 after each real switch; :func:`pipeline.corrector.search.teacher_corrector`), ``bc`` and ``rl`` (the
-trained corrector networks in ``<controller>/corrector/<variant>`` or ``corrector_dir``).
+trained corrector networks in ``<controller>/corrector/<variant>`` or ``corrector_dir``), which act in
+the windows of their own that ``evaluate.corrector_windows`` lists (:func:`deploy_windows`; each cell
+names them, ``corrector_windows``).
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import CYCLE_SECONDS, PHASE_NAMES, TRANSITIONS, VARIANTS, Params
+from pipeline.config import CORRECTOR_WINDOWS, CYCLE_SECONDS, PHASE_NAMES, TRANSITIONS, VARIANTS, Params
 from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
 from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
@@ -62,6 +64,16 @@ def make_corrector(variant: str, controller_dir: Path, corrector_dir: Path | Non
     from pipeline.corrector.net import load_corrector
 
     return load_corrector(corrector_dir or controller_dir / "corrector" / variant)
+
+
+def deploy_windows(variant: str, corrector: Corrector | None, params: Params) -> tuple[str, ...] | None:
+    """The windows a trained corrector (``bc``, ``rl``) acts in here: those of its own (its
+    ``windows``, where it was trained) that ``evaluate.corrector_windows`` lists. None (the
+    corrector's own) for hard switching and the teacher, or without that knob."""
+    mask = params.evaluate.corrector_windows
+    if variant not in ("bc", "rl") or corrector is None or mask is None:
+        return None
+    return tuple(w for w in getattr(corrector, "windows", CORRECTOR_WINDOWS) if w in mask)
 
 
 def _per_cycle_mean(x: np.ndarray) -> list[float]:
@@ -115,6 +127,7 @@ def evaluate(
         seed=seed,
         disturbance=disturbance,
         corrector=corrector,
+        corrector_windows=deploy_windows(variant, corrector, params),
     )
     probe = CycleProbe(ctl, params, cycles=cycles)
     probes: list[Any] = [probe]
@@ -144,6 +157,7 @@ def evaluate(
         "episodes": n,
         "seed": seed,
         "cycles": cycles,
+        "corrector_windows": list(ctl.corrector_windows) if corrector is not None else [],
         "success_rate": float(success.mean()),
         "survival_per_cycle": [float((completed >= k + 1).mean()) for k in range(cycles)],
         "apex_target_m": params.phase("pushoff").targets.top_height,
@@ -417,6 +431,9 @@ def _mean_cells(cells: list[dict[str, Any]]) -> dict[str, Any]:
         vals = [c[k] for c in cells]
         if isinstance(v, bool) or k in ("seed", "variant", "disturb"):
             continue
+        if k == "corrector_windows":  # names, the same in every seed's cell
+            out[k] = v
+            continue
         if isinstance(v, int | float):
             out[k] = float(np.nanmean(vals)) if k != "landed" else int(sum(vals))
         elif isinstance(v, list):
@@ -468,6 +485,14 @@ def evaluate_matrix(
             if progress is not None:
                 progress(v, cond, out[v][cond])
     return out
+
+
+def acted_windows(matrix: dict[str, dict[str, dict[str, Any]]]) -> str:
+    """Where a matrix's trained correctors acted (their cells' ``corrector_windows``, set by
+    ``evaluate.corrector_windows``), e.g. ``"bc in start, t12; rl in start, t12"``; "" for a matrix
+    without them (none trained, or from before that knob)."""
+    acted = {v: next(iter(matrix[v].values())).get("corrector_windows") for v in ("bc", "rl") if v in matrix}
+    return "; ".join(f"{v} in {', '.join(w) or 'no window'}" for v, w in acted.items() if w is not None)
 
 
 def matrix_table(matrix: dict[str, dict[str, dict[str, Any]]]) -> str:

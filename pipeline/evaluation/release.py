@@ -231,7 +231,7 @@ def write_corrector_evaluation(dst: Path) -> None:
     card = dst / "MODEL_CARD.md"
     lines = card.read_text().split("\n## Evaluation")[0].rstrip("\n").split("\n")
     if (dst / "eval.json").exists():
-        from pipeline.evaluation.matrix import matrix_table
+        from pipeline.evaluation.matrix import acted_windows, matrix_table
 
         ev = json.loads((dst / "eval.json").read_text())
         first = next(iter(next(iter(ev.values())).values()))
@@ -242,6 +242,11 @@ def write_corrector_evaluation(dst: Path) -> None:
             "",
             matrix_table(ev),
             "",
+            *(
+                [f"The correctors acted in these windows (`evaluate.corrector_windows`): {acted}.", ""]
+                if (acted := acted_windows(ev))
+                else []
+            ),
             "Five jumps in a row (`nominal_5_cycles`), the posture discontinuity at each switch, the landing",
             "point against the start and the disturbance sweep (`sweep.json`), with plots and the rendered",
             "jump: `jump report --controller models/release` (-> `reports/quick/report.md`).",

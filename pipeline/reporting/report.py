@@ -26,7 +26,7 @@ import numpy as np
 
 from pipeline.config import Params
 from pipeline.errors import JumpError, read_json
-from pipeline.evaluation.matrix import VARIANTS, load_trajectories, matrix_table
+from pipeline.evaluation.matrix import VARIANTS, acted_windows, load_trajectories, matrix_table
 from pipeline.reporting.plots import (
     plot_corrections,
     plot_cycles,
@@ -226,7 +226,12 @@ def build_report(
         f"Built by `jump report` from the experts in `{controller}`, the correctors in "
         f"`{', '.join(str(p) for p in correctors.values()) or '-'}` and the matrix `{metrics_path}`. "
         f"Matrix cells: {c0['episodes']} episodes each, seeds {', '.join(map(str, c0['seeds']))}, the same "
-        "starts for every variant. Definitions of every figure: `pipeline/evaluation/matrix.py`.",
+        "starts for every variant. Definitions of every figure: `pipeline/evaluation/matrix.py`."
+        + (
+            f" The trained correctors act in these windows (`evaluate.corrector_windows`): {w}."
+            if (w := acted_windows(metrics))
+            else ""
+        ),
         "",
         "## Beside the paper",
         "",
