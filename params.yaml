@@ -378,6 +378,10 @@ evaluate:
 ablation:
   controller: models/release/nominal   # the nominal chain (models/experts, the paper's recipe) and its corrector
   variants: [hard, rl]
+  # evaluate.corrector_windows for its correctors: null, all of their own (the paper's corrector acts after
+  # every switch). Not judged with t23 off; on the matrix seeds that cost it (nominal 0.957 against 0.973,
+  # Table 2 0.600 against 0.633, five jumps 0.017 against 0.043; session 53).
+  corrector_windows: null
 
 # The disturbance sweep beyond the paper (DVC stage sweep -> reports/sweep.json): each variant at
 # Table 2 x each scale, on seed sets disjoint from the matrix's (200 episodes per point).

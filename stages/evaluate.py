@@ -35,7 +35,7 @@ def main(
         chain = Path(ab.controller)
         result = evaluate_matrix(
             chain,
-            params,
+            params.ablation_params(),
             variants=ab.variants,
             corrector_dirs={v: chain / "corrector" / v for v in ab.variants},
             progress=lambda v, c, cell: print(f"{chain}: " + cell_line(v, c, cell), flush=True),

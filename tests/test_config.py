@@ -47,6 +47,10 @@ def test_loads(params):
             lambda r: r["corrector"]["rl"].__setitem__("select", {"episodes": 30, "seeds": 4}),
             "unknown key 'corrector.rl.select.seeds'",
         ),
+        (
+            lambda r: r["ablation"].__setitem__("corrector_windows", ["start", "start"]),
+            "'ablation.corrector_windows' must be null or distinct names",
+        ),
     ],
 )
 def test_bad_params_name_the_key(raw, mutate, msg):
@@ -93,3 +97,20 @@ def test_errors_name_the_file_read(raw, tmp_path, mutate, msg):
     assert "params.yaml" not in str(exc.value)
     r = CliRunner().invoke(app, ["bench", "env", "--params", str(other)])
     assert r.exit_code == 2 and r.stderr.strip().startswith(f"error: {other}: {msg}"), r.output
+
+
+def test_the_ablation_is_evaluated_with_its_own_corrector_windows(raw):
+    """``evaluate_ablation`` runs the matrix's settings except where its correctors act:
+    ``ablation.corrector_windows`` (null: all of their own) in place of ``evaluate.corrector_windows``."""
+    import dataclasses
+
+    raw["evaluate"]["corrector_windows"] = ["start", "t12"]
+    raw["ablation"]["corrector_windows"] = None
+    p = parse_params(raw)
+    ab = p.ablation_params()
+    assert p.evaluate.corrector_windows == ("start", "t12") and ab.evaluate.corrector_windows is None
+    assert dataclasses.replace(ab.evaluate, corrector_windows=("start", "t12")) == p.evaluate
+    assert ab.ablation == p.ablation and ab.phases == p.phases
+    raw.pop("ablation")
+    with pytest.raises(ConfigError, match="no 'ablation' block"):
+        parse_params(raw).ablation_params()

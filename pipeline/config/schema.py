@@ -603,14 +603,18 @@ class EvaluateConfig:
     corrector_windows: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        wins = self.corrector_windows
-        if wins is not None and (
-            any(w not in CORRECTOR_WINDOWS for w in wins) or not wins or len(set(wins)) != len(wins)
-        ):
-            raise ConfigError(
-                "params.yaml: 'evaluate.corrector_windows' must be null or distinct names among "
-                f"{', '.join(CORRECTOR_WINDOWS)}, got {list(wins)}"
-            )
+        _check_deploy_windows("evaluate.corrector_windows", self.corrector_windows)
+
+
+def _check_deploy_windows(key: str, wins: tuple[str, ...] | None) -> None:
+    """A list of windows a trained corrector acts in when evaluated: null or distinct known names."""
+    if wins is not None and (
+        any(w not in CORRECTOR_WINDOWS for w in wins) or not wins or len(set(wins)) != len(wins)
+    ):
+        raise ConfigError(
+            f"params.yaml: '{key}' must be null or distinct names among "
+            f"{', '.join(CORRECTOR_WINDOWS)}, got {list(wins)}"
+        )
 
 
 @dataclass(frozen=True)
@@ -622,8 +626,12 @@ class AblationConfig:
 
     controller: str
     variants: tuple[str, ...] = ("hard", "rl")
+    #: ``evaluate.corrector_windows`` for this chain's correctors (null: all of their own, as the
+    #: paper's corrector acts after every switch); :meth:`Params.ablation_params`
+    corrector_windows: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
+        _check_deploy_windows("ablation.corrector_windows", self.corrector_windows)
         bad = [v for v in self.variants if v not in VARIANTS]
         if bad or not self.variants:
             want, got = ", ".join(VARIANTS), list(self.variants)
@@ -734,6 +742,14 @@ class Params:
             return 0
         rob = self.robust
         return self.profile_value(rob.handover_timesteps_smoke, rob.handover_timesteps_full, profile)
+
+    def ablation_params(self) -> Params:
+        """These params as the ablation's chain is evaluated (``evaluate_ablation``): the matrix's, with
+        its correctors acting in ``ablation.corrector_windows``, not ``evaluate.corrector_windows``."""
+        if self.ablation is None:
+            raise ConfigError("params.yaml: no 'ablation' block (the chain to set beside this one)")
+        ev = dataclasses.replace(self.evaluate, corrector_windows=self.ablation.corrector_windows)
+        return dataclasses.replace(self, evaluate=ev)
 
     def without_robust(self) -> Params:
         """These params with the robust chain off: what the nominal chain's stages train on."""
