@@ -9,8 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from pipeline.config import CORRECTOR_WINDOWS
 from pipeline.errors import JumpError
 from pipeline.evaluation.compare import Entry, compare, outcomes, parse_entry
+from pipeline.evaluation.matrix import CONDITIONS
 
 from .conftest import RELEASE, ROOT
 
@@ -32,6 +34,37 @@ NOMINAL = RELEASE / "nominal"  # the paper's chain, released beside the robust o
 def test_an_entry_names_its_chain_variant_and_corrector(spec, label, variant, corrector):
     e = parse_entry(spec)
     assert (e.label, e.controller, e.variant, e.corrector) == (label, RELEASE, variant, corrector)
+    assert e.windows is None  # the params' evaluate.corrector_windows
+
+
+@pytest.mark.parametrize(
+    ("windows", "want"), [("start+t12", ("start", "t12")), ("t23", ("t23",)), ("all", CORRECTOR_WINDOWS)]
+)
+def test_an_entry_names_where_its_corrector_acts(windows, want):
+    e = parse_entry(f"r={RELEASE}:rl::{windows}")
+    assert (e.variant, e.corrector, e.windows) == ("rl", None, want)
+
+
+def test_each_entry_acts_in_its_own_windows(params):
+    """An entry's windows replace ``evaluate.corrector_windows`` for it alone: the params' own list
+    given explicitly changes nothing, ``all`` is the corrector acting in every window it was trained in."""
+    from pipeline.evaluation.matrix import evaluate
+
+    entries = [
+        Entry("params", RELEASE, "rl"),
+        Entry("same", RELEASE, "rl", windows=params.evaluate.corrector_windows),
+        Entry("all", RELEASE, "rl", windows=CORRECTOR_WINDOWS),
+    ]
+    res = compare(entries, params, condition="disturbed", seeds=[21], episodes=16)
+    rows = {r["label"]: r for r in res["entries"]}
+    assert rows["same"]["success_per_seed"] == rows["params"]["success_per_seed"]
+    assert (
+        rows["all"]["corrector_windows"] == list(CORRECTOR_WINDOWS)
+        and rows["params"]["corrector_windows"] is None
+    )
+    full = evaluate(RELEASE, params.with_corrector_windows(None), variant="rl", episodes=16, seed=21,
+                    disturbance=CONDITIONS["disturbed"][0])  # fmt: skip
+    assert rows["all"]["success_per_seed"] == [full["success_rate"]]
 
 
 @pytest.mark.parametrize(
@@ -40,7 +73,10 @@ def test_an_entry_names_its_chain_variant_and_corrector(spec, label, variant, co
         ("r=/no/such/chain", "no controller folder"),
         (f"r={RELEASE}:nope", "unknown variant"),
         (f"r={RELEASE}:bc:/no/such/corrector", "no corrector folder"),
-        (f"r={RELEASE}:bc:x:y", "expected [LABEL=]CONTROLLER"),
+        (f"r={RELEASE}:bc:x:y:z", "expected [LABEL=]CONTROLLER"),
+        (f"r={RELEASE}:rl::start+t99", "corrector windows 'start"),
+        (f"r={RELEASE}:rl::t12+t12", "distinct names"),
+        (f"r={RELEASE}:hard::all", "for a trained corrector"),
         ("r=", "expected [LABEL=]CONTROLLER"),
     ],
 )

@@ -199,3 +199,19 @@ def test_the_evaluation_masks_a_trained_corrector_to_evaluate_corrector_windows(
         assert same[k] == masked[k], k
     teacher = evaluate(RELEASE, _masked(params, ("start",)), **{**kw, "variant": "teacher", "episodes": 4})
     assert teacher["corrector_windows"] == ["start", "t31", "t12", "t23"]
+
+
+def test_the_command_takes_where_the_corrector_acts(tmp_path):
+    """``jump evaluate --corrector-windows``: this run's ``evaluate.corrector_windows``; a bad name is
+    one clear line."""
+    out = tmp_path / "cell.json"
+    jump("evaluate", "--controller", str(RELEASE), "--variant", "rl", "--corrector-windows", "start",
+         "--episodes", "4", "--seed", "5", "--out", str(out))  # fmt: skip
+    cell = json.loads(out.read_text())
+    assert cell["corrector_windows"] == ["start"]
+    assert all(cell[f"correction_{t}_j{j}"] == 0 for t in ("t12", "t23") for j in range(1, 7))
+    r = jump(
+        "evaluate", "--variant", "rl", "--corrector-windows", "start+t99", "--episodes", "2", check=False
+    )
+    assert r.returncode == 2 and "corrector windows 'start+t99'" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

@@ -72,12 +72,16 @@ def evaluate_cmd(
     episodes: int = typer.Option(100, help="Envs, one jump cycle each."),
     seed: int = typer.Option(0, help="Seed of the start states (same for every variant)."),
     cycles: int = typer.Option(1, help="Consecutive jump cycles K; success = K cycles without a fall."),
+    corrector_windows: str | None = typer.Option(
+        None,
+        help="Where a bc / rl corrector acts: start+t12, all, ... (default: evaluate.corrector_windows).",
+    ),
     out: Path | None = typer.Option(None, help="Write the JSON cell here."),
     params: Path = PARAMS_OPT,
 ) -> None:
     """Run the composed controller through K jump cycles 1 -> 2 -> 3 -> 1 and report."""
     from pipeline.config import load_params
-    from pipeline.evaluation.matrix import evaluate
+    from pipeline.evaluation.matrix import evaluate, parse_windows
     from pipeline.task.disturbance import Disturbance
 
     if episodes <= 0:
@@ -85,9 +89,12 @@ def evaluate_cmd(
     if scale < 0:
         raise JumpError(f"--scale must be >= 0, got {scale}")
     disturbance = Disturbance(disturb, scale)
+    p = load_params(params)
+    if corrector_windows is not None:
+        p = p.with_corrector_windows(parse_windows(corrector_windows))
     res = evaluate(
         controller,
-        load_params(params),
+        p,
         variant=variant,
         disturbance=disturbance,
         episodes=episodes,
@@ -105,8 +112,9 @@ def evaluate_cmd(
 def compare_cmd(
     entries: list[str] = typer.Argument(
         ...,
-        help="[LABEL=]CONTROLLER[:VARIANT[:CORRECTOR]], the first is the baseline; e.g. "
-        "release=models/release new=/tmp/chain new_rl=/tmp/chain:rl.",
+        help="[LABEL=]CONTROLLER[:VARIANT[:CORRECTOR[:WINDOWS]]], the first is the baseline; e.g. "
+        "release=models/release new=/tmp/chain new_rl=/tmp/chain:rl all=models/release:rl::all "
+        "(WINDOWS: where its corrector acts, start+t12 or all; default: params evaluate.corrector_windows).",
         show_default=False,
     ),
     condition: str = typer.Option(

@@ -748,8 +748,14 @@ class Params:
         its correctors acting in ``ablation.corrector_windows``, not ``evaluate.corrector_windows``."""
         if self.ablation is None:
             raise ConfigError("params.yaml: no 'ablation' block (the chain to set beside this one)")
-        ev = dataclasses.replace(self.evaluate, corrector_windows=self.ablation.corrector_windows)
-        return dataclasses.replace(self, evaluate=ev)
+        return self.with_corrector_windows(self.ablation.corrector_windows)
+
+    def with_corrector_windows(self, windows: tuple[str, ...] | None) -> Params:
+        """These params with ``evaluate.corrector_windows`` set to ``windows`` (checked; None: all of
+        each corrector's own)."""
+        return dataclasses.replace(
+            self, evaluate=dataclasses.replace(self.evaluate, corrector_windows=windows)
+        )
 
     def without_robust(self) -> Params:
         """These params with the robust chain off: what the nominal chain's stages train on."""

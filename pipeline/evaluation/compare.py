@@ -25,7 +25,7 @@ import numpy as np
 
 from pipeline.config import CYCLE_SECONDS, VARIANTS, Params
 from pipeline.errors import JumpError
-from pipeline.evaluation.matrix import CONDITIONS, evaluate
+from pipeline.evaluation.matrix import CONDITIONS, evaluate, parse_windows
 
 
 @dataclass(frozen=True)
@@ -37,33 +37,43 @@ class Entry:
     controller: Path
     variant: str = "hard"
     corrector: Path | None = None
+    #: the windows its trained corrector acts in (``evaluate.corrector_windows`` for this entry; None:
+    #: the params' own)
+    windows: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
             raise JumpError(
                 f"{self.label}: unknown variant {self.variant!r}; expected one of {', '.join(VARIANTS)}"
             )
+        if self.windows is not None and self.variant not in ("bc", "rl"):
+            raise JumpError(
+                f"{self.label}: corrector windows are for a trained corrector (bc, rl), not {self.variant}"
+            )
         if not self.label:
             raise JumpError("an entry needs a label (LABEL=CONTROLLER)")
 
 
 def parse_entry(spec: str) -> Entry:
-    """``[LABEL=]CONTROLLER[:VARIANT[:CORRECTOR]]`` -> :class:`Entry` (the label defaults to the
-    whole spec). E.g. ``release=models/release:rl``, ``probe=/tmp/chain``, ``models/chain:bc:/tmp/bc``."""
+    """``[LABEL=]CONTROLLER[:VARIANT[:CORRECTOR[:WINDOWS]]]`` -> :class:`Entry` (the label defaults to
+    the whole spec; WINDOWS as :func:`pipeline.evaluation.matrix.parse_windows`). E.g.
+    ``release=models/release:rl``, ``probe=/tmp/chain``, ``models/chain:bc:/tmp/bc``,
+    ``all=models/release:rl::all`` (its default corrector, acting in all of its windows)."""
     label, sep, rest = spec.partition("=")
     if not sep:
         label, rest = spec, spec
     parts = rest.split(":")
-    if len(parts) > 3 or not parts[0]:
-        raise JumpError(f"entry {spec!r}: expected [LABEL=]CONTROLLER[:VARIANT[:CORRECTOR]]")
+    if len(parts) > 4 or not parts[0]:
+        raise JumpError(f"entry {spec!r}: expected [LABEL=]CONTROLLER[:VARIANT[:CORRECTOR[:WINDOWS]]]")
     controller = Path(parts[0])
     variant = parts[1] if len(parts) > 1 and parts[1] else "hard"
     corrector = Path(parts[2]) if len(parts) > 2 and parts[2] else None
+    windows = parse_windows(parts[3]) if len(parts) > 3 and parts[3] else None
     if not controller.is_dir():
         raise JumpError(f"entry {label!r}: no controller folder {controller}")
     if corrector is not None and not corrector.is_dir():
         raise JumpError(f"entry {label!r}: no corrector folder {corrector}")
-    return Entry(label, controller, variant, corrector)
+    return Entry(label, controller, variant, corrector, windows)
 
 
 def outcomes(
@@ -73,7 +83,7 @@ def outcomes(
     disturbance, cycles = CONDITIONS[condition]
     cell = evaluate(
         entry.controller,
-        params,
+        params if entry.windows is None else params.with_corrector_windows(entry.windows),
         variant=entry.variant,
         disturbance=disturbance,
         episodes=episodes,
@@ -135,6 +145,7 @@ def compare(
             "controller": str(e.controller),
             "variant": e.variant,
             "corrector": None if e.corrector is None else str(e.corrector),
+            "corrector_windows": None if e.windows is None else list(e.windows),
             "success_per_seed": [float(x) for x in w.mean(axis=1)],
             "success": p,
             "success_se": float(np.sqrt(p * (1 - p) / w.size)),

@@ -76,6 +76,19 @@ def deploy_windows(variant: str, corrector: Corrector | None, params: Params) ->
     return tuple(w for w in getattr(corrector, "windows", CORRECTOR_WINDOWS) if w in mask)
 
 
+def parse_windows(spec: str) -> tuple[str, ...]:
+    """``"start+t12"`` -> ("start", "t12"); ``"all"`` -> every window (a corrector's own, all of them):
+    the command-line form of ``evaluate.corrector_windows``."""
+    wins = CORRECTOR_WINDOWS if spec.strip() == "all" else tuple(w.strip() for w in spec.split("+"))
+    bad = [w for w in wins if w not in CORRECTOR_WINDOWS]
+    if bad or not wins or len(set(wins)) != len(wins):
+        raise JumpError(
+            f"corrector windows {spec!r}: expected 'all' or distinct names among "
+            f"{', '.join(CORRECTOR_WINDOWS)} joined by '+', e.g. start+t12"
+        )
+    return wins
+
+
 def _per_cycle_mean(x: np.ndarray) -> list[float]:
     """Column means of (n, cycles) with NaN where an env never got there; NaN for an empty column."""
     return [_stat(col[~np.isnan(col)])[0] for col in x.T]
