@@ -2,7 +2,8 @@
 backward drift? (docs/probes/2026-12-24_s53_landing_drift.py: ~2/3 of the -0.22 m is the takeoff CoM
 velocity, -0.23 m/s; r_v pays exp(-2 v^2) x 0.1, so 0.23 m/s costs 1 % of the step reward.)
 
-Usage: python docs/probes/2026-12-24_s53_pushoff_vx.py OMEGA_V STEPS OUT_DIR [com]
+Usage: python docs/probes/2026-12-24_s53_pushoff_vx.py OMEGA_V STEPS OUT_DIR [com] [log_std=X]
+(``log_std=X``: PPO's exploration log std reset to X when the leg starts, as robust.flight.log_std does.)
 (``com``: r_v on the CoM's velocity, ``phases.pushoff.velocity_com``; without it, the base's. That option
 is not in the pipeline: apply docs/probes/2026-12-24_s53_velocity_com.patch first.)
 The released push-off (models/release/pushoff, the hand-over leg's winner) goes on for STEPS more PPO
@@ -27,7 +28,9 @@ from pipeline.experts.train import _train_leg
 RELEASE = Path("models/release")
 
 
-def main(omega_v: float, steps: int, out: Path, velocity_com: bool = False) -> None:
+def main(
+    omega_v: float, steps: int, out: Path, velocity_com: bool = False, log_std: float | None = None
+) -> None:
     params = load_params(Path("params.yaml"))
     po = params.phase("pushoff")
     ft = dataclasses.replace(po.finetune, omega={**po.finetune.omega, "v": omega_v})
@@ -51,10 +54,12 @@ def main(omega_v: float, steps: int, out: Path, velocity_com: bool = False) -> N
     d = chain / "pushoff"
     flags = {"repeat": True, "robust_leg": True, "handover": True}
     meta = _train_leg("pushoff", leg, d, done + steps, 90001, False, None, None, bank.states,
-                      RELEASE / "pushoff", **flags)  # fmt: skip
+                      RELEASE / "pushoff", **flags, log_std=log_std)  # fmt: skip
     print("trained", meta.get("timesteps"), "wall", meta.get("wall_s"), flush=True)
     print("selected", meta.get("selected"), flush=True)
 
 
 if __name__ == "__main__":
-    main(float(sys.argv[1]), int(sys.argv[2]), Path(sys.argv[3]), velocity_com=sys.argv[4:] == ["com"])
+    opts = sys.argv[4:]
+    ls = next((float(o.split("=")[1]) for o in opts if o.startswith("log_std=")), None)
+    main(float(sys.argv[1]), int(sys.argv[2]), Path(sys.argv[3]), velocity_com="com" in opts, log_std=ls)
