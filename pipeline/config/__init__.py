@@ -18,10 +18,12 @@ from pipeline.config.names import (
     PHASE_IDS,
     PHASE_NAMES,
     PHASES,
+    TRAINED_VARIANTS,
     TRANSITION_PHASES,
     TRANSITIONS,
     VARIANTS,
     check_phase,
+    check_windows,
 )
 from pipeline.config.schema import (
     AblationConfig,
@@ -108,6 +110,7 @@ __all__ = [
     "CHAIN_DIR",
     "EXPERTS_DIR",
     "VARIANTS",
+    "TRAINED_VARIANTS",
     "TRANSITION_PHASES",
     "Targets",
     "TeacherConfig",
@@ -115,6 +118,7 @@ __all__ = [
     "TrainConfig",
     "TransitionConfig",
     "check_phase",
+    "check_windows",
     "load_params",
     "load_raw",
     "parse_params",

@@ -20,6 +20,8 @@ SEARCH_SCORES: tuple[str, ...] = ("offset", "success")
 #: the controllers the evaluation compares: hard switching, the search teacher as the controller,
 #: and the BC and RL correctors
 VARIANTS: tuple[str, ...] = ("hard", "teacher", "bc", "rl")
+#: the variants that are trained corrector networks (the ones ``evaluate.corrector_windows`` masks)
+TRAINED_VARIANTS: tuple[str, ...] = ("bc", "rl")
 #: the folders of the experts: the nominal chain (DVC stages train_*) and the robust chain made from it
 #: by ``jump train-robust`` (:func:`pipeline.experts.train.train_robust_chain`)
 EXPERTS_DIR = "models/experts"
@@ -27,6 +29,26 @@ CHAIN_DIR = "models/chain"
 #: one jump cycle 1 -> 2 -> 3 -> 1 in the evaluation, s (a cycle takes ~1.4 s): the time a start
 #: bank and the matrix give each cycle
 CYCLE_SECONDS = 6.0
+
+
+def check_windows(
+    wins: tuple[str, ...] | None, what: str, *, nullable: bool = False
+) -> tuple[str, ...] | None:
+    """``wins`` if it is distinct names among :data:`CORRECTOR_WINDOWS` (or None, when ``nullable``);
+    else one ConfigError naming ``what`` (e.g. ``"params.yaml: 'corrector.windows'"``)."""
+    if wins is None and nullable:
+        return None
+    if (
+        wins is None
+        or not wins
+        or len(set(wins)) != len(wins)
+        or any(w not in CORRECTOR_WINDOWS for w in wins)
+    ):
+        raise ConfigError(
+            f"{what} must be {'null or ' if nullable else ''}distinct names among "
+            f"{', '.join(CORRECTOR_WINDOWS)}, got {None if wins is None else list(wins)}"
+        )
+    return tuple(wins)
 
 
 def check_phase(name: str) -> str:

@@ -8,7 +8,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from pipeline.config.names import CORRECTOR_WINDOWS, SEARCH_SCORES, VARIANTS, check_phase
+from pipeline.config.names import CORRECTOR_WINDOWS, SEARCH_SCORES, VARIANTS, check_phase, check_windows
 from pipeline.errors import ConfigError
 
 
@@ -579,12 +579,7 @@ class CorrectorConfig:
     first_cycle_only: bool = False
 
     def __post_init__(self) -> None:
-        bad = [w for w in self.windows if w not in CORRECTOR_WINDOWS]
-        if bad or not self.windows or len(set(self.windows)) != len(self.windows):
-            raise ConfigError(
-                "params.yaml: 'corrector.windows' must be distinct names among "
-                f"{', '.join(CORRECTOR_WINDOWS)}, got {list(self.windows)}"
-            )
+        check_windows(self.windows, "params.yaml: 'corrector.windows'")
 
 
 @dataclass(frozen=True)
@@ -603,18 +598,7 @@ class EvaluateConfig:
     corrector_windows: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        _check_deploy_windows("evaluate.corrector_windows", self.corrector_windows)
-
-
-def _check_deploy_windows(key: str, wins: tuple[str, ...] | None) -> None:
-    """A list of windows a trained corrector acts in when evaluated: null or distinct known names."""
-    if wins is not None and (
-        any(w not in CORRECTOR_WINDOWS for w in wins) or not wins or len(set(wins)) != len(wins)
-    ):
-        raise ConfigError(
-            f"params.yaml: '{key}' must be null or distinct names among "
-            f"{', '.join(CORRECTOR_WINDOWS)}, got {list(wins)}"
-        )
+        check_windows(self.corrector_windows, "params.yaml: 'evaluate.corrector_windows'", nullable=True)
 
 
 @dataclass(frozen=True)
@@ -631,7 +615,7 @@ class AblationConfig:
     corrector_windows: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        _check_deploy_windows("ablation.corrector_windows", self.corrector_windows)
+        check_windows(self.corrector_windows, "params.yaml: 'ablation.corrector_windows'", nullable=True)
         bad = [v for v in self.variants if v not in VARIANTS]
         if bad or not self.variants:
             want, got = ", ".join(VARIANTS), list(self.variants)

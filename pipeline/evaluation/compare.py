@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import CYCLE_SECONDS, VARIANTS, Params
+from pipeline.config import CYCLE_SECONDS, TRAINED_VARIANTS, VARIANTS, Params
 from pipeline.errors import JumpError
 from pipeline.evaluation.matrix import CONDITIONS, evaluate, parse_windows
 
@@ -46,7 +46,7 @@ class Entry:
             raise JumpError(
                 f"{self.label}: unknown variant {self.variant!r}; expected one of {', '.join(VARIANTS)}"
             )
-        if self.windows is not None and self.variant not in ("bc", "rl"):
+        if self.windows is not None and self.variant not in TRAINED_VARIANTS:
             raise JumpError(
                 f"{self.label}: corrector windows are for a trained corrector (bc, rl), not {self.variant}"
             )

@@ -45,7 +45,16 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import CORRECTOR_WINDOWS, CYCLE_SECONDS, PHASE_NAMES, TRANSITIONS, VARIANTS, Params
+from pipeline.config import (
+    CORRECTOR_WINDOWS,
+    CYCLE_SECONDS,
+    PHASE_NAMES,
+    TRAINED_VARIANTS,
+    TRANSITIONS,
+    VARIANTS,
+    Params,
+    check_windows,
+)
 from pipeline.control.composed import ComposedController, Corrector, StepRecord, teacher_oracle
 from pipeline.control.rollout import Trajectory, record_fields, rollout
 from pipeline.errors import JumpError
@@ -71,7 +80,7 @@ def deploy_windows(variant: str, corrector: Corrector | None, params: Params) ->
     ``windows``, where it was trained) that ``evaluate.corrector_windows`` lists. None (the
     corrector's own) for hard switching and the teacher, or without that knob."""
     mask = params.evaluate.corrector_windows
-    if variant not in ("bc", "rl") or corrector is None or mask is None:
+    if variant not in TRAINED_VARIANTS or corrector is None or mask is None:
         return None
     return tuple(w for w in getattr(corrector, "windows", CORRECTOR_WINDOWS) if w in mask)
 
@@ -80,13 +89,7 @@ def parse_windows(spec: str) -> tuple[str, ...]:
     """``"start+t12"`` -> ("start", "t12"); ``"all"`` -> every window (a corrector's own, all of them):
     the command-line form of ``evaluate.corrector_windows``."""
     wins = CORRECTOR_WINDOWS if spec.strip() == "all" else tuple(w.strip() for w in spec.split("+"))
-    bad = [w for w in wins if w not in CORRECTOR_WINDOWS]
-    if bad or not wins or len(set(wins)) != len(wins):
-        raise JumpError(
-            f"corrector windows {spec!r}: expected 'all' or distinct names among "
-            f"{', '.join(CORRECTOR_WINDOWS)} joined by '+', e.g. start+t12"
-        )
-    return wins
+    return check_windows(wins, f"corrector windows {spec!r} ('all', or names joined by '+', e.g. start+t12)")
 
 
 def _per_cycle_mean(x: np.ndarray) -> list[float]:
@@ -504,7 +507,9 @@ def acted_windows(matrix: dict[str, dict[str, dict[str, Any]]]) -> str:
     """Where a matrix's trained correctors acted (their cells' ``corrector_windows``, set by
     ``evaluate.corrector_windows``), e.g. ``"bc in start, t12; rl in start, t12"``; "" for a matrix
     without them (none trained, or from before that knob)."""
-    acted = {v: next(iter(matrix[v].values())).get("corrector_windows") for v in ("bc", "rl") if v in matrix}
+    acted = {
+        v: next(iter(matrix[v].values())).get("corrector_windows") for v in TRAINED_VARIANTS if v in matrix
+    }
     return "; ".join(f"{v} in {', '.join(w) or 'no window'}" for v, w in acted.items() if w is not None)
 
 
