@@ -126,6 +126,29 @@ def test_capture_point_scores_the_foot_ahead_of_a_moving_com(params):
     assert plain[1] == pytest.approx(1.0) and plain[0] < 1.0  # the paper's r_c: CoM over the foot
 
 
+def test_velocity_com_scores_the_com_beside_the_base(params):
+    """``velocity_com`` K (push-off): r_v = exp(-w_v (|v_base,xy|^2 + K |v_CoM,xy|^2)). A still base
+    over a CoM carried backward by the leg's swing scores below 1, and a base flung forward over a
+    still CoM scores as the base alone does (both are scored, so neither velocity can buy the other)."""
+    base = np.zeros((2, 22))
+    base[1, S.LIN_VEL.start] = 0.5  # env 1: the base moves forward 0.5 m/s
+    kin = Kinematics(
+        top=np.tile([0.0, 0.0, 1.8], (2, 1)),
+        foot=np.zeros((2, 3)),
+        com=np.tile([0.0, 0.0, 1.0], (2, 1)),
+        angmom=np.zeros((2, 3)),
+        com_vel=np.array([[-0.25, 0.0, 1.0], [0.0, 0.0, 1.0]]),  # env 0: the CoM drifts back
+    )
+    a = np.zeros((2, 6))
+    cfg = dataclasses.replace(params.phase("pushoff"), velocity_com=2.0)
+    w = cfg.omega["v"]
+    rv = reward_terms(cfg, base, kin, a, a)["v"]
+    assert rv[0] == pytest.approx(np.exp(-w * 2.0 * 0.25**2))
+    assert rv[1] == pytest.approx(np.exp(-w * 0.5**2))
+    plain = reward_terms(params.phase("pushoff"), base, kin, a, a)["v"]
+    assert plain[0] == pytest.approx(1.0)  # the base's r_v alone never sees the CoM's drift
+
+
 def _with_term(raw, name, omega=1.0, weight=0.5):
     for ph in ("pushoff", "flight", "landing"):
         raw["phases"][ph]["omega"][name] = omega

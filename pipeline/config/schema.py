@@ -150,6 +150,11 @@ class PhaseConfig:
     #: CoM_xy + v_CoM,xy sqrt(z_CoM / g) instead of the CoM itself: the foot placed where it stops
     #: the drift the takeoff carries (a hopper's foot placement), not merely under the CoM
     capture_point: bool = False
+    #: extension (push-off; issue 20): r_v adds this times the CoM's horizontal velocity^2 to the
+    #: base's. The base leaves nearly still (vx -0.07 m/s) while the CoM carries the leg's swing
+    #: (-0.23 m/s), the drift that lands the foot 0.22 m behind its takeoff (docs/experiments.md,
+    #: session 53); the CoM alone is exploited (torso flung forward), so both are scored. 0: base only
+    velocity_com: float = 0.0
 
 
 @dataclass(frozen=True)

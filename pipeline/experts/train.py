@@ -74,6 +74,7 @@ _HASH_OPTIONAL = {
         "end_bonus_angmom_full": 1.5,
         "finetune": None,
         "capture_point": False,
+        "velocity_com": 0.0,
     },
 }
 

@@ -3,7 +3,8 @@
 R = w_v r_v + w_h r_h + w_p r_p + w_c r_c + w_a r_a, each r an exponential kernel:
 
 * ``r_v = exp(-w_v (vx^2 + vy^2 [+ vz^2]))`` -- horizontal base velocity; with ``velocity_z`` the
-  vertical velocity joins (extension, landing: settle without bouncing);
+  vertical velocity joins (extension, landing: settle without bouncing); ``velocity_com`` adds the
+  CoM's horizontal velocity^2 with that weight (extension, push-off: no drift carried into the flight);
 * ``r_h = exp(-w_h (|P_dh - P_h|^2 + |R_dh - R_h|^2 + |F_dh - F_h|^2))`` -- top height, body length
   (|top - foot|) and foot height against the phase targets. Extensions: with
   ``ballistic_height`` the top height is scored on the ballistic apex ``h + max(vz, 0)^2 / 2g``
@@ -92,9 +93,16 @@ def term(name: str) -> Callable[[TermError], TermError]:
 
 @term("v")
 def velocity_error(cfg: PhaseConfig, x: RewardInputs) -> np.ndarray:
-    """r_v: the base's horizontal velocity^2 (+ vz^2 with ``velocity_z``)."""
+    """r_v: the base's horizontal velocity^2 (+ vz^2 with ``velocity_z``), plus ``velocity_com`` times
+    the CoM's horizontal velocity^2."""
     v = x.state[:, 1:4] if cfg.velocity_z else x.state[:, 1:3]
-    return np.einsum("ij,ij->i", v, v)
+    err = np.einsum("ij,ij->i", v, v)
+    if cfg.velocity_com:
+        if x.kin.com_vel is None:
+            raise ValueError("velocity_com needs the CoM velocity (Kinematics.com_vel)")
+        vc = x.kin.com_vel[:, :2]
+        err = err + cfg.velocity_com * np.einsum("ij,ij->i", vc, vc)
+    return err
 
 
 @term("h")
