@@ -89,5 +89,9 @@ if len(sys.argv) > 3:
         if st.get("params", {}).get("params.yaml") != vals:
             st.setdefault("params", {})["params.yaml"] = vals
             changed += 1
-path.write_text(yaml.safe_dump(lock, sort_keys=False))
+# written the way dvc writes its lock (ruamel: a null value is left empty), so that a later `dvc commit`
+# rewrites the same bytes (tests/test_restore_nominal.py); PyYAML would write `null`
+from dvc.utils.serialize import dump_yaml  # noqa: E402
+
+dump_yaml(path, lock)
 print(f"{changed} code-dep fields updated in {path}")
