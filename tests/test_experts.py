@@ -530,6 +530,7 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
     seeds = handover_seeds(p, p.seed)
     assert seeds == [p.seed + 7, p.seed + 7 + race.stride]
     assert [r["seed"] for r in record["runs"]] == seeds and record["settings"]["episodes"] == 6
+    assert "every" not in record["settings"]  # off: the record reads as before the option existed
     for r in record["runs"]:
         assert 0 <= r["nominal_cycles_success"] <= 1 and 0 <= r["table2_success"] <= 1
         assert r["score"] == r["nominal_cycles_success"] + r["table2_success"]
@@ -553,6 +554,52 @@ def test_the_robust_chain_hands_over_to_a_pushoff_that_knows_its_handovers(tmp_p
         RobustConfig(scale_max=1.5, handover_timesteps_full=-1)
     with pytest.raises(ConfigError, match="handover_race.seeds"):
         HandoverRaceConfig(seeds=0)
+
+
+def test_each_handover_run_hands_on_its_best_on_the_chain_its_start_included(tmp_path):
+    """``robust.handover_race.every``: each hand-over run is judged as the chain's push-off while it
+    trains, the robust leg it starts from first, and the policy written is the best it passed: the
+    race, judging the written expert again, finds the kept score. The option is in the leg's hash
+    only when set, and off the race's record reads as before it existed."""
+    import dataclasses
+
+    from pipeline.config import HandoverRaceConfig, PhaseBudget, RobustConfig, load_params
+    from pipeline.experts.train import params_hash, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    race = HandoverRaceConfig(seeds=1, episodes=8, cycles=2, every=1)
+    rob = RobustConfig(
+        scale_max=1.5,
+        timesteps_smoke=budget,
+        timesteps_full=budget,
+        handover_timesteps_smoke=1280,
+        handover_race=race,
+    )
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    chain = tmp_path / "chain"
+    meta = train_robust_chain(p, RELEASE, chain, seed=p.seed, num_envs=10)["pushoff"]
+    start = json.loads((chain / "pushoff" / "robust" / "meta.json").read_text())["timesteps"]
+    sel = meta["selected"]
+    history = sel["validation"]
+    assert history[0][0] == start  # the start, before the first update
+    assert len(history) == 4  # the start, after each of 2 rollouts, the last policy
+    assert sel["validation_success"] == max(v for _, v in history)
+    assert sel["every"] == 1 and sel["cycles"] == 2 and sel["seed"] == race.seed
+    (run,) = meta["handover_race"]["runs"]
+    assert run["score"] == pytest.approx(sel["validation_success"])  # the kept policy is the one written
+    assert meta["handover_race"]["settings"]["every"] == 1
+    off = dataclasses.replace(
+        p, robust=dataclasses.replace(rob, handover_race=dataclasses.replace(race, every=None))
+    )
+    flags = {"repeat": True, "robust_leg": True, "handover": True}
+    assert params_hash(off.robust_leg("pushoff"), "pushoff", **flags) != meta["params_hash"]
+    assert params_hash(off.robust_leg("pushoff"), "pushoff", robust_leg=True) == params_hash(
+        p.robust_leg("pushoff"), "pushoff", robust_leg=True
+    )  # the robust legs before it keep their hashes
+    with pytest.raises(ConfigError, match="handover_race.every"):
+        HandoverRaceConfig(every=0)
 
 
 def test_the_robust_flight_leg_explores_from_its_reset_log_std(tmp_path):

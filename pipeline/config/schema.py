@@ -315,13 +315,19 @@ class HandoverRaceConfig:
     first) is the push-off. One draw in three of this leg lost the later jumps (docs/experiments.md
     2026-12-22, session 44), and no selection on the push-off's own success sees them. ``seed`` is a
     start stream no other stage draws (the matrix 1-3, the sweep 4-5, the expert bars 1000-3000,
-    ``train.select`` 4000)."""
+    ``train.select`` 4000).
+
+    ``every`` (updates; None: off): each run is also judged that way while it trains, its start (the
+    robust leg it goes on from) first and every ``every`` PPO updates after, and the best policy it
+    passes is the run's expert (:class:`pipeline.experts.train.BestOnChain`), so that a run which
+    loses the later jumps late, or from its first update, hands on what it had."""
 
     seeds: int = 1
     stride: int = 1000
     episodes: int = 100
     seed: int = 6000
     cycles: int = 5
+    every: int | None = None
 
     def __post_init__(self) -> None:
         for name in ("seeds", "stride", "episodes", "cycles"):
@@ -329,6 +335,9 @@ class HandoverRaceConfig:
                 raise ConfigError(
                     f"params.yaml: 'robust.handover_race.{name}' must be >= 1, got {getattr(self, name)}"
                 )
+        if self.every is not None and self.every < 1:
+            msg = f"params.yaml: 'robust.handover_race.every' must be >= 1 or null, got {self.every}"
+            raise ConfigError(msg)
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from pipeline.envs.bank import PREVIOUS_PHASE
 from pipeline.envs.phase_env import BatchedJumpEnv
 from pipeline.errors import JumpError
 from pipeline.experts.banks import make_bank, make_chain_bank
-from pipeline.experts.policy import Expert
+from pipeline.experts.policy import Expert, load_expert
 from pipeline.experts.ppo import KeepBest, UpdateLogger, UpdateThreads, configure_torch, make_ppo
 from pipeline.io.artifacts import (
     finish_run,
@@ -83,7 +83,8 @@ def _robust_spec(
     params: Params, *, handover: bool = False, phase: str | None = None
 ) -> dict[str, Any] | None:
     """``params.robust`` as an expert's hash names it: the hand-over leg's budgets only for that leg
-    (``handover``), so that the first three legs keep their hashes whatever it is; never its race;
+    (``handover``), so that the first three legs keep their hashes whatever it is; never its race, but
+    for that leg how each run keeps its best on the chain when it does (``handover_race.every``);
     ``flight`` only when set and not for the push-off's robust leg (it trains before the flight: the
     flight and everything after it do not)."""
     if params.robust is None:
@@ -91,7 +92,9 @@ def _robust_spec(
     d = asdict(params.robust)
     if d["flight"] is None or (phase == "pushoff" and not handover):
         del d["flight"]
-    del d["handover_race"]  # how the hand-over leg is chosen, not how a run trains (its meta says)
+    race = d.pop("handover_race")  # how the hand-over leg is chosen, not how a run trains (its meta says) ...
+    if handover and race["every"] is not None:  # ... but a run that keeps its best on the chain is another
+        d["handover_select"] = {k: race[k] for k in ("every", "episodes", "seed", "cycles")}
     # in the landing leg's own phase params (Params.robust_leg)
     del d["landing_min_knee"], d["landing_max_speed"]
     if not handover:
@@ -147,16 +150,49 @@ class BestOnValidation(KeepBest):
     def score(self) -> float:
         from pipeline.experts.evaluate import phase_figures
 
-        venv = self.model.get_env()  # its statistics read, not changed (KeepBest.check keeps a copy)
-        rms = venv.obs_rms if isinstance(venv, VecNormalize) and venv.norm_obs else None
-        clip, eps = (venv.clip_obs, venv.epsilon) if isinstance(venv, VecNormalize) else (10.0, 1e-8)
-        meta = {"phase": self.phase, "heading_frame": self.heading_frame}
-        expert = Expert(self.model, rms, clip, eps, meta)
+        expert = _current_expert(self.model, self.phase, self.heading_frame)
         r = phase_figures(self.phase, expert, self.params, self.cfg.episodes, self.cfg.seed, self.bank)
         return float(r["success_rate"])
 
     def selection_meta(self) -> dict[str, Any]:
         return {"episodes": self.cfg.episodes, "seed": self.cfg.seed}
+
+
+def _current_expert(model: PPO, phase: str, heading_frame: bool) -> Expert:
+    """The policy being trained as an :class:`Expert` (deterministic; the training env's observation
+    statistics read, not changed: :meth:`KeepBest.check` keeps a copy of what it selects)."""
+    venv = model.get_env()
+    rms = venv.obs_rms if isinstance(venv, VecNormalize) and venv.norm_obs else None
+    clip, eps = (venv.clip_obs, venv.epsilon) if isinstance(venv, VecNormalize) else (10.0, 1e-8)
+    return Expert(model, rms, clip, eps, {"phase": phase, "heading_frame": heading_frame})
+
+
+class BestOnChain(KeepBest):
+    """The hand-over leg's selection within a run (``robust.handover_race.every``;
+    :class:`pipeline.experts.ppo.KeepBest`): the push-off being trained is judged as the chain's
+    push-off behind ``experts`` (its flight and landing) as the race judges finished runs
+    (:func:`_chain_figures`: ``cycles`` nominal jump cycles + one Table 2 cycle on ``episodes`` starts
+    of seed ``seed``); the start (the robust leg the run goes on from) is judged first, when a run
+    starts (not again when it resumes), so a run keeps a policy only where it beats it."""
+
+    def __init__(self, params: Params, experts: dict[int, Any], heading_frame: bool) -> None:
+        race = params.robust.handover_race
+        if race.every is None:
+            raise JumpError("robust.handover_race.every is not set")
+        super().__init__(race.every)
+        self.params, self.experts, self.race, self.heading_frame = params, experts, race, heading_frame
+
+    def score(self) -> float:
+        chain = {**self.experts, 1: _current_expert(self.model, "pushoff", self.heading_frame)}
+        return _chain_figures(self.params, chain)["score"]
+
+    def selection_meta(self) -> dict[str, Any]:
+        r = self.race
+        return {"episodes": r.episodes, "seed": r.seed, "cycles": r.cycles, "every": r.every}
+
+    def _on_training_start(self) -> None:
+        if not self.history:  # the robust leg this run goes on from, before its first update
+            self.check()
 
 
 class CurveLogger(UpdateLogger):
@@ -422,13 +458,15 @@ def _train_leg(
     val_bank: np.ndarray | None = None,
     extra_meta: dict[str, Any] | None = None,
     log_std: float | None = None,
+    keep_best: KeepBest | None = None,
 ) -> dict[str, Any]:
     """One PPO run to ``total_timesteps`` into ``out_dir``: from ``out_dir/checkpoint`` (resume),
     else from the expert in ``init_from`` (its weights, normalisation statistics, curve and step
     counter; with ``log_std``, its exploration log std reset to that), else from scratch. ``repeat``:
     the push-off's repeat leg (its hash names ``repeat``); ``robust_leg``: a leg of the robust chain
     (its hash names ``robust``; ``handover``: its hand-over leg); ``extra_meta``: more keys for the
-    expert's meta (a race's record)."""
+    expert's meta (a race's record); ``keep_best``: the selection to keep the best policy by, in place
+    of ``train.select``'s."""
     configure_torch()
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint"
@@ -473,12 +511,12 @@ def _train_leg(
 
     model.set_logger(configure(str(out_dir / "sb3_log"), ["csv"]))
     sel = params.train.select
-    best = None
-    if sel is not None and phase in sel.phases:
+    best = keep_best
+    if best is None and sel is not None and phase in sel.phases:
         vb = val_bank if val_bank is not None else start_bank
         best = BestOnValidation(phase, params, sel, vb, params.phase(phase).heading_frame)
-        if resumed:
-            best.load_state(ckpt)
+    if best is not None and resumed:
+        best.load_state(ckpt)
     cb = CurveLogger(
         out_dir=out_dir,
         rows=rows,
@@ -633,16 +671,20 @@ def handover_seeds(params: Params, seed: int) -> list[int]:
 
 
 def _judge_handover(params: Params, pushoff: Path, out_dir: Path) -> dict[str, float]:
-    """The chain's figures with the push-off in ``pushoff`` (``out_dir``'s flight and landing, hard
-    switching; ``robust.handover_race``): ``cycles`` nominal jump cycles, one Table 2 cycle, and their
-    sum, the ``score`` the race picks by."""
+    """The chain's figures (:func:`_chain_figures`) with the push-off in ``pushoff`` and ``out_dir``'s
+    flight and landing."""
+    dirs = {1: pushoff, 2: out_dir / "flight", 3: out_dir / "landing"}
+    return _chain_figures(params, {k: load_expert(d) for k, d in dirs.items()})
+
+
+def _chain_figures(params: Params, experts: dict[int, Any]) -> dict[str, float]:
+    """The chain's figures with ``experts`` ({1: push-off, 2: flight, 3: landing}, hard switching;
+    ``robust.handover_race``): ``cycles`` nominal jump cycles, one Table 2 cycle, and their sum, the
+    ``score`` the race picks by."""
     from pipeline.experts.chain import chain_success
-    from pipeline.experts.policy import load_expert
     from pipeline.task.disturbance import Disturbance
 
     race = params.robust.handover_race
-    dirs = {1: pushoff, 2: out_dir / "flight", 3: out_dir / "landing"}
-    experts = {k: load_expert(d) for k, d in dirs.items()}
     kw = {"episodes": race.episodes, "seed": race.seed}
     cycles = chain_success(experts, params, cycles=race.cycles, **kw)
     table2 = chain_success(experts, params, disturbance=Disturbance.table2(1.0), **kw)
@@ -665,10 +707,13 @@ def _train_handover_leg(
     :func:`handover_seeds` into ``out_dir/pushoff/handover/seed_<s>`` (kept; a complete one is not
     rerun on resume). Each run is judged as the chain's push-off (:func:`_judge_handover`) and the
     best one's files go into ``out_dir/pushoff``, its meta with ``handover_race`` (the settings, every
-    run's figures, the winner). Returns that meta."""
+    run's figures, the winner). With ``robust.handover_race.every`` each run keeps its best on the chain
+    while it trains (:class:`BestOnChain`, its start included). Returns that meta."""
     if params.repeat is None:
         raise JumpError("robust.handover_timesteps needs params.yaml's 'repeat' block (its chain_fraction)")
     race = asdict(params.robust.handover_race)
+    if race["every"] is None:  # off: the record of a race from before the option reads the same
+        del race["every"]
     base, dst = out_dir / "pushoff" / HANDOVER_BASE, out_dir / "pushoff"
     done = int(json.loads((base / "meta.json").read_text())["timesteps"])
     total = done + timesteps
@@ -693,7 +738,11 @@ def _train_handover_leg(
                 "handovers_of": [str(base), str(out_dir / "flight"), str(out_dir / "landing")],
             }
             args = (resume, num_envs, cb, bank.states, base)
-            _train_leg("pushoff", leg, d, total, s, *args, **flags, extra_meta=extra)
+            keep = None
+            if params.robust.handover_race.every is not None:
+                rest = {2: load_expert(out_dir / "flight"), 3: load_expert(out_dir / "landing")}
+                keep = BestOnChain(params, rest, leg.phase("pushoff").heading_frame)
+            _train_leg("pushoff", leg, d, total, s, *args, **flags, extra_meta=extra, keep_best=keep)
         runs.append({"seed": s, **_judge_handover(params, d, out_dir)})
     win = max(range(len(runs)), key=lambda i: (runs[i]["score"], -i))
     src = dst / "handover" / f"seed_{runs[win]['seed']}"
