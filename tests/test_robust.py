@@ -95,6 +95,35 @@ def test_the_landing_leg_alone_trains_on_its_own_settle_rule(base, knob, field, 
     )
 
 
+def test_the_robust_pushoff_legs_score_the_com_velocity_and_the_nominal_pushoff_does_not(base):
+    """``robust.pushoff_velocity_com``: the push-off's robust and hand-over legs train with r_v on the
+    CoM beside the base (their ``velocity_com``); the nominal push-off keeps its reward and its hash, so
+    ``dvc repro`` goes on from the same nominal chain, and every leg of the robust chain is another
+    expert (the flight and landing train on the new takeoffs). Off, every hash is what it was."""
+    from pipeline.experts.train import params_hash
+
+    on = dataclasses.replace(base, robust=dataclasses.replace(base.robust, pushoff_velocity_com=1.0))
+    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, pushoff_velocity_com=None))
+    assert on.robust_leg("pushoff").phase("pushoff").velocity_com == 1.0
+    assert (
+        off.robust_leg("pushoff").phase("pushoff").velocity_com == base.phase("pushoff").velocity_com == 0.0
+    )
+    assert on.phase("pushoff") == off.phase("pushoff")  # the nominal push-off's task
+    for ph in ("pushoff", "flight", "landing"):
+        assert params_hash(on, ph) == params_hash(off, ph)
+        assert params_hash(on.robust_leg(ph), ph, robust_leg=True) != params_hash(
+            off.robust_leg(ph), ph, robust_leg=True
+        )
+    flags = {"repeat": True, "robust_leg": True, "handover": True}
+    assert params_hash(on.robust_leg("pushoff"), "pushoff", **flags) != params_hash(
+        off.robust_leg("pushoff"), "pushoff", **flags
+    )
+    from pipeline.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="pushoff_velocity_com"):
+        dataclasses.replace(base.robust, pushoff_velocity_com=-1.0)
+
+
 @pytest.mark.parametrize("knob", ["landing_min_knee", "landing_max_speed"])
 @pytest.mark.parametrize("value", [0.0, -0.3])
 def test_a_landing_settle_override_must_be_positive(knob, value):

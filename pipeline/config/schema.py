@@ -394,6 +394,11 @@ class RobustConfig:
     landing_max_speed: float | None = None
     #: the flight leg's foot placement (None: the flight's fine-tune as it is); :class:`RobustFlightConfig`
     flight: RobustFlightConfig | None = None
+    #: the push-off's robust and hand-over legs score r_v's error as |v_base,xy|^2 + this x |v_CoM,xy|^2
+    #: (their ``phases.pushoff.velocity_com``; None: the phase's own): the nominal push-off keeps its
+    #: reward, so ``dvc repro`` goes on from the same nominal chain (:meth:`Params.robust_leg`;
+    #: docs/experiments.md session 56)
+    pushoff_velocity_com: float | None = None
 
     def __post_init__(self) -> None:
         if self.scale_max < 0:
@@ -410,6 +415,9 @@ class RobustConfig:
             raise ConfigError(
                 f"params.yaml: 'robust.landing_min_knee' must be > 0 rad or null, got {self.landing_min_knee}"
             )
+        if self.pushoff_velocity_com is not None and not self.pushoff_velocity_com >= 0:
+            v = self.pushoff_velocity_com
+            raise ConfigError(f"params.yaml: 'robust.pushoff_velocity_com' must be >= 0 or null, got {v}")
         if self.landing_max_speed is not None and not self.landing_max_speed > 0:
             raise ConfigError(
                 f"params.yaml: 'robust.landing_max_speed' must be > 0 m/s or null, "
@@ -774,7 +782,8 @@ class Params:
 
     def robust_leg(self, phase: str) -> Params:
         """What ``phase``'s leg of the robust chain trains on: its fine-tune settings
-        (:meth:`finetune_leg`); for the flight, ``robust.flight`` when set (r_c on the capture point,
+        (:meth:`finetune_leg`); for the push-off, ``robust.pushoff_velocity_com`` as its ``velocity_com``
+        when set; for the flight, ``robust.flight`` when set (r_c on the capture point,
         its kernel and weight, the posture weight, the leg's own tilt bar); for the landing,
         ``robust.landing_min_knee`` as its ``settle.min_knee`` and ``robust.landing_max_speed`` as its
         ``settle.max_speed``, each when set."""
@@ -799,6 +808,9 @@ class Params:
                 success = dataclasses.replace(leg.phases.success, flight_max_tilt_deg=fl.max_tilt_deg)
                 leg = dataclasses.replace(leg, phases=dataclasses.replace(leg.phases, success=success))
             return leg
+        if phase == "pushoff" and rob.pushoff_velocity_com is not None:
+            cfg = dataclasses.replace(leg.phase(phase), velocity_com=rob.pushoff_velocity_com)
+            return leg._with_phase(phase, cfg)
         if phase != "landing":
             return leg
         over = {"min_knee": rob.landing_min_knee, "max_speed": rob.landing_max_speed}

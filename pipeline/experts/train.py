@@ -97,6 +97,9 @@ def _robust_spec(
         d["handover_select"] = {k: race[k] for k in ("every", "episodes", "seed", "cycles")}
     # in the landing leg's own phase params (Params.robust_leg)
     del d["landing_min_knee"], d["landing_max_speed"]
+    # off: the hashes of legs trained before it stay; the push-off's legs name it in their own phase params
+    if d["pushoff_velocity_com"] is None or phase == "pushoff":
+        del d["pushoff_velocity_com"]
     if not handover:
         del d["handover_timesteps_smoke"], d["handover_timesteps_full"]
     return d
