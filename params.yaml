@@ -266,6 +266,14 @@ robust:
   # repro per training seed, hard / rl: seed 0 Table 2 0.497 / 0.617, five jumps 0.983 / 0.977; seed 1 0.753 /
   # 0.803, five jumps 0.933 / 0.907 (released, session 52); seed 2 0.697 / 0.700, five jumps 0.517 / 0.480
   flight: {omega_c: 5.0, weight_c: 1.0, posture_roll_pitch: 3.0, max_tilt_deg: 25.0, log_std: -1.5}
+  # the push-off's robust and hand-over legs score r_v's error as |v_base,xy|^2 + this x |v_CoM,xy|^2 (their
+  # phases.pushoff.velocity_com; null: the phase's own 0). The nominal push-off keeps its reward, so the nominal
+  # chain is the same (session 55 put it there too: the later jumps were lost). Probe (session 56, the release's
+  # nominal chain, seed 1; hard, seeds 1801-1803 / 1901-1903 x 100): Table 2 0.768 -> 0.822 (+0.053 +- 0.019),
+  # five jumps 0.947 -> 0.982, every hand-over run 0.97-1.00 five jumps on its race (release 0.57-0.92).
+  # Released through dvc repro (session 56's rule, fresh seeds 2201-2303): Table 2 hard +0.038 +- 0.018, rl +0.075
+  # +- 0.018 (0.848), five jumps rl 0.968 (+0.032 +- 0.012); one training draw, seeds 0 and 2 not measured
+  pushoff_velocity_com: 1.0
 
 # The paper's Table 2 initial-state disturbances: magnitudes ~ |N(mean, std)| with a random sign
 # per joint / per base angle, velocity along a uniformly random horizontal direction.
