@@ -75,11 +75,16 @@ def test_flight_starts_from_the_robust_push_offs_takeoffs(results):
     assert p["robust"]["start_com_foot_m_mean"] > p["start_com_foot_m_mean"]
 
 
-def test_flight_stays_upright_and_lands_foot_first(results):
-    """From those takeoffs 0.75 / 0.77 / 0.70 (seeds 1000 / 2000 / 3000) keep |roll|, |pitch| < 5 deg
-    and touch down foot first (the bar, 0.95, is the nominal chain's); it touches down in >= 0.98."""
+def test_flight_stays_within_its_legs_tilt_bar_and_lands_foot_first(results):
+    """From those takeoffs every flight keeps |roll|, |pitch| within its leg's bar
+    (``robust.flight.max_tilt_deg`` 25 deg; seed 1000: at most 16.4 / 23.7 deg, 6.0 / 9.4 mean) and
+    touches down foot first in >= 0.97. The nominal chain's 5 deg bar it meets only 0.20 / 0.31 / 0.22
+    (seeds 1000 / 2000 / 3000; the session-53 release's flight 0.73 / 0.82 / 0.69): placing the foot at
+    the capture point tilts the torso, and behind it the chain completes Table 2 more often
+    (docs/experiments.md session 56). Guard that it tilts no further and does not lose the 5 deg share."""
     r = results["flight"]
-    assert r["success_rate"] >= 0.70 and r["chain"]["success_rate"] >= 0.70
+    assert r["max_abs_roll_deg"] <= 25.0 and r["max_abs_pitch_deg"] <= 25.0
+    assert r["success_rate"] >= 0.15 and r["chain"]["success_rate"] >= 0.15
     assert r["touchdown_rate"] >= 0.97
 
 

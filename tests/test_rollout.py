@@ -104,12 +104,16 @@ def test_matrix_records_what_the_report_needs_and_the_cli_records_the_same(exper
         for f, x in r["points"].items():
             np.testing.assert_array_equal(back[k]["points"][f], x)
     # `jump report` on models without a recorded matrix records the same envs on the same starts
-    # (torch's batched inference differs in the last bits with the batch size: ~1e-7 after 1 s)
+    # (torch's batched inference differs in the last bits with the batch size, and the touchdown's
+    # contacts amplify it: the session-56 release, 4 envs against 2, is within 1e-5 rad for 0.84 s,
+    # 0.07 rad apart at 1 s)
     again = record_trajectories(RELEASE, p, variants=["hard"])
     for k, r in recorded.items():
         np.testing.assert_array_equal(again[k]["success"], r["success"])
         t = min(len(again[k]["trajectory"]["qpos"]), len(r["trajectory"]["qpos"]))
-        np.testing.assert_allclose(again[k]["trajectory"]["qpos"][:t], r["trajectory"]["qpos"][:t], atol=1e-5)
+        np.testing.assert_array_equal(again[k]["trajectory"]["phase"][:t], r["trajectory"]["phase"][:t])
+        a, b = again[k]["trajectory"]["qpos"][:80], r["trajectory"]["qpos"][:80]  # the first 0.8 s
+        np.testing.assert_allclose(a, b, atol=1e-5)
 
 
 def test_missing_trajectories_are_one_clear_error(tmp_path):
