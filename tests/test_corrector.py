@@ -144,6 +144,14 @@ def test_bc_writes_a_corrector_that_ppo_load_opens(bc_dir, params):
     assert meta["heading_frame"] is True  # corrector.net.heading_frame: load_corrector reads it back
 
 
+def test_bc_refuses_two_datasets_of_one_name_instead_of_dropping_one(params, tmp_path):
+    from pipeline.corrector.bc import load_frames
+    from pipeline.errors import JumpError
+
+    with pytest.raises(JumpError, match="share a folder name"):
+        load_frames([tmp_path / "a" / "start", tmp_path / "b" / "start"], params)
+
+
 def test_rl_refuses_a_bc_corrector_of_the_other_frame(bc_dir, tmp_path):
     raw = yaml.safe_load((ROOT / "params.yaml").read_text())
     raw["corrector"]["net"]["heading_frame"] = False

@@ -80,6 +80,11 @@ def load_frames(roots: list[Path], params: Params) -> dict[str, dict[str, np.nda
 
     from pipeline.data.datasets import verify_dataset
 
+    names = [Path(r).name for r in roots]
+    if len(set(names)) < len(names):  # keyed by name: a second dataset of a name would replace the first
+        raise JumpError(
+            f"BC: two datasets share a folder name ({', '.join(map(str, roots))}); merge them into one"
+        )
     datasets.disable_progress_bars()
     dt = params.env.control_dt
     net = params.corrector.net
