@@ -36,7 +36,7 @@ def test_loads(params):
         (lambda r: r["phases"]["pushoff"]["omega"].__setitem__("z", 1.0), "unknown key"),
         (
             lambda r: r["corrector"]["search"].__setitem__("score", "apex"),
-            "'corrector.search.score' must be one of offset, success, got 'apex'",
+            "'corrector.search.score' must be one of offset, success, success_zero, got 'apex'",
         ),
         (lambda r: r["corrector"]["search"].__setitem__("top_k", 0), "'corrector.search.top_k' must be >= 1"),
         (

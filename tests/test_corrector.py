@@ -264,6 +264,23 @@ def test_the_start_opens_a_t31_window_that_does_not_end_the_cycle(params):
     assert ctl.cycle_done(rec).all()
 
 
+@pytest.mark.parametrize(
+    ("score", "labels"),
+    [
+        ("offset", [1, 2, 1]),  # the smallest offset, completed or not
+        ("success", [2, 0, 1]),  # the completed cycle of the smallest offset, else the smallest offset
+        ("success_zero", [0, 0, 1]),  # the zero correction wherever its own cycle completed
+    ],
+)
+def test_search_score_picks_the_label_the_params_name(score, labels):
+    """Three candidates (0: no correction) on three starts: the label of each ``corrector.search.score``."""
+    from pipeline.corrector.search import candidate_scores
+
+    off = np.array([[0.10, 0.05, 0.30], [0.02, 0.09, 0.10], [0.04, 0.01, 0.20]])  # (K, n) offsets
+    win = np.array([[True, True, False], [False, True, False], [True, False, False]])  # (K, n) completed
+    np.testing.assert_array_equal(np.argmin(candidate_scores(off, win.copy(), score), axis=0), labels)
+
+
 def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
     """Every start's label is one of the candidates, and on a copy of that start it scores at least as
     well as no correction (the search's argmin, re-run on copies): with ``score: success`` (params.yaml)

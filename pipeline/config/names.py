@@ -16,7 +16,7 @@ TRANSITION_PHASES: dict[str, tuple[int, int]] = {"t31": (3, 1), "t12": (1, 2), "
 #: no expert hands over there) and each transition's window after its switch
 CORRECTOR_WINDOWS: tuple[str, ...] = ("start", *TRANSITIONS)
 #: what the search teacher judges a candidate by (``corrector.search.score``)
-SEARCH_SCORES: tuple[str, ...] = ("offset", "success")
+SEARCH_SCORES: tuple[str, ...] = ("offset", "success", "success_zero")
 #: the controllers the evaluation compares: hard switching, the search teacher as the controller,
 #: and the BC and RL correctors
 VARIANTS: tuple[str, ...] = ("hard", "teacher", "bc", "rl")

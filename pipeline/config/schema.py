@@ -566,9 +566,10 @@ class SearchConfig:
     starts_smoke: int
     starts_full: int
     seed: int  # of the searched starts; disjoint from the evaluation and RL seeds
-    #: what a candidate is judged by: "offset" (the CoM-foot offset at the first touchdown) or
+    #: what a candidate is judged by: "offset" (the CoM-foot offset at the first touchdown),
     #: "success" (the cycle completed, then the offset; the cycle runs for the zero candidate and the
-    #: ``top_k`` of the smallest offset)
+    #: ``top_k`` of the smallest offset) or "success_zero" (as "success", but the zero correction
+    #: wherever its own cycle completes)
     score: str = "offset"
     max_steps: int = 300  # control steps a candidate's cycle may take with score "success"
     top_k: int = 5  # with score "success": the candidates of the smallest offset whose cycle is run

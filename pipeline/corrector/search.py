@@ -13,9 +13,14 @@ candidate with the best score (``corrector.search.score``; the zero correction o
 * ``success``: every candidate runs to its touchdown, then the zero candidate and the ``top_k`` of
   the smallest offset run the whole cycle (``corrector.search.max_steps``); the label is the
   completed cycle of the smallest offset, else the smallest offset. The offset is a proxy of the
-  landing. On the robust chain the oracle completes Table 2 0.793 of probe starts with top_k 5
-  (0.780 with 3, 0.817 with every candidate's cycle run, 0.713 with offset labels) for 1.4x the
-  offset search's time (every cycle run: ~7x; docs/experiments.md, 2026-12-21).
+  landing.
+* ``success_zero``: as ``success``, but the zero correction wherever its own cycle completes (the
+  smallest correction that does): the teacher completes the same cycles, and BC learns to leave
+  alone the starts hard switching lands (docs/experiments.md, 2026-12-24, session 58).
+
+On the robust chain the "success" oracle completes Table 2 0.793 of probe starts with top_k 5 (0.780
+with 3, 0.817 with every candidate's cycle run, 0.713 with offset labels) for 1.4x the offset search's
+time (every cycle run: ~7x; docs/experiments.md, 2026-12-21).
 
 The labelled frames are written as a LeRobot dataset
 (``data/search/start``, one episode per start, ``teacher.correction`` = the label) for BC.
@@ -107,13 +112,26 @@ def search_outcomes(
     """:func:`candidate_outcomes` as ``corrector.search`` asks, and every candidate's score, lower is
     better: (off, win, score), each (K, n). "offset": the score is the touchdown CoM-foot offset (inf
     where it fell first; ``win`` all False); "success": the same plus :data:`FAIL_PENALTY` unless the
-    cycle completed (run for the zero candidate and the ``top_k`` of the smallest offset)."""
+    cycle completed (run for the zero candidate and the ``top_k`` of the smallest offset);
+    "success_zero": as "success", and the zero candidate scores -inf wherever its cycle completed."""
     sc = params.corrector.search
-    top_k = sc.top_k if sc.score == "success" else 0
+    top_k = sc.top_k if sc.score != "offset" else 0
     off, win = candidate_outcomes(
         experts, params, seed=seed, num_envs=num_envs, disturbance=disturbance, top_k=top_k
     )
-    return off, win, (off + FAIL_PENALTY * ~win if top_k else off)
+    return off, win, candidate_scores(off, win, sc.score)
+
+
+def candidate_scores(off: np.ndarray, win: np.ndarray, score: str) -> np.ndarray:
+    """(K, n) each candidate's score, lower is better, from its touchdown offset ``off`` (K, n) and
+    whether its cycle completed ``win`` (K, n; candidate 0 is the zero correction), as
+    ``corrector.search.score`` (:data:`pipeline.config.names.SEARCH_SCORES`) says."""
+    if score == "offset":
+        return off
+    out = off + FAIL_PENALTY * ~win
+    if score == "success_zero":
+        out[0, win[0]] = -np.inf
+    return out
 
 
 def oracle_offsets(
@@ -201,7 +219,7 @@ def search_labels(
     candidate as ``teacher.correction``, plus a report (mean offset with and without the label)."""
     cand = candidates(params)
     disturbance = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
-    success_scored = params.corrector.search.score == "success"
+    success_scored = params.corrector.search.score != "offset"
     episodes: list[dict[str, np.ndarray]] = []
     zero_off, best_off, zero_win, best_win, chosen = [], [], [], [], []
     batches = -(-starts // num_envs)
@@ -235,7 +253,7 @@ def search_labels(
     }
     if success_scored:  # only then: an offset-scored search keeps its report
         report.update(
-            score="success",
+            score=params.corrector.search.score,
             share_success_zero=float(np.concatenate(zero_win)[:starts].mean()),
             share_success_best=float(np.concatenate(best_win)[:starts].mean()),
         )
@@ -308,7 +326,12 @@ def write_search_dataset(
             f"- starts (episodes): {len(episodes)}, seed {report['seed']} (+1 per batch of envs)",
             f"- candidates: {report['candidates']} constant corrections of j3, j4 (grid {report['grid']} x",
             "  max_correction); label = the one with the smallest CoM-foot offset at the first touchdown"
-            + (" among those whose cycle completed (else of all)" if "share_success_best" in report else ""),
+            + (" among those whose cycle completed (else of all)" if "share_success_best" in report else "")
+            + (
+                "; the zero correction wherever its own cycle completed"
+                if report.get("score") == "success_zero"
+                else ""
+            ),
             f"- touchdown CoM-foot offset, median: {report['touchdown_offset_median_zero']:.3f} m without a",
             f"  correction, {report['touchdown_offset_median_best']:.3f} m with the label",
             *(
