@@ -155,8 +155,11 @@ def step_judge(out: Path, params, s57: Path) -> None:
     res = {}
     for cond in CONDITIONS:
         for e in entries:
-            w = np.stack([outcomes(e, params, condition=cond, seed=s, episodes=100) for s in SEEDS])
-            res[f"{e.label}/{cond}"] = w
+            f = out / "judge" / f"{e.label}_{cond}.npy"  # each cell once: entries judged in separate runs
+            if not f.exists():
+                f.parent.mkdir(exist_ok=True)
+                np.save(f, np.stack([outcomes(e, params, condition=cond, seed=s, episodes=100) for s in SEEDS]))
+            w = res[f"{e.label}/{cond}"] = np.load(f)
             print(f"{e.label:10s} {cond:17s} {' / '.join(f'{x:.2f}' for x in w.mean(1))} ({w.mean():.3f})",
                   flush=True)
         for e in entries[1:]:
