@@ -303,19 +303,17 @@ corrector:
   # cycle (docs/experiments.md, 2026-12-21); BC and the two-cycle PPO train with it, its meta keeps it.
   first_cycle_only: true
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
-    # steps (0: no label). t12 0: the ramp after takeoff cost the teacher its nominal jumps and Table 2
-    # (teacher 0.84 -> 1.00 nominal, 0.70 -> 0.96 Table 2 on the matrix without it; docs/experiments.md, 2026-12-24)
-    ramp_steps: {t31: 3, t12: 0, t23: 0}
+    ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
   search:                 # the start's window: labels found by search on copies of the start
     grid: [-0.6, -0.3, 0.0, 0.3, 0.6]      # j3, j4 candidates x max_correction (24 + zero)
     starts_smoke: 20
-    starts_full: 4000     # bc follows its data (1000 -> 4000: Table 2 +0.11 on fresh seeds); ~14 min here
+    starts_full: 1000
     seed: 50000           # searched starts: seeds 50000, 50001, ... (one per 100 envs)
     # label by the cycle's success (then the touchdown offset), not by the offset alone: the oracle
     # completes Table 2 0.793 of probe starts, with offset labels 0.713 (docs/experiments.md).
-    # success_zero: the zero correction wherever its own cycle completes (0.87 of the labels, against 0.20),
-    # so bc leaves alone what hard switching lands: bc Table 2 0.773 -> 0.857 on fresh seeds (session 58)
-    score: success_zero
+    # success_zero (the zero correction wherever its own cycle completes) made bc better than hard switching,
+    # but its PPO fine-tuning fell below the release on fresh seeds: rejected (session 58, docs/experiments.md)
+    score: success
     top_k: 5              # the cycle runs for the zero candidate and the 5 of the smallest offset
     max_steps: 300        # control steps a candidate's cycle may take (3 s; a cycle takes ~1.4 s)
   net:

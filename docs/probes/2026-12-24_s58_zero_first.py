@@ -18,7 +18,10 @@ Steps (each resumes from OUT_DIR):
    dataset -> OUT_DIR/search8000/start; bc -> OUT_DIR/bc8000 (the 8000 point session 57 meant to measure).
 4. hard, bc4000 (S57), bc_zf4000 and bc8000 on fresh seeds 2901-2903 x 100: nominal, Table 2, five jumps.
 
-Usage: python docs/probes/2026-12-24_s58_zero_first.py OUT_DIR PARAMS S57 [outcomes|bc_zf|bc8000|judge]...
+5. (``outcomes_more``, ``bc_zf8000``) the same for 8000 starts: seeds 50000-50079 x 100 -> OUT_DIR/bc_zf8000.
+
+Usage: python docs/probes/2026-12-24_s58_zero_first.py OUT_DIR PARAMS S57
+       [outcomes|bc_zf|bc8000|outcomes_more|bc_zf8000|judge]...
 (PARAMS: the params the workspace's data/transitions were harvested with: t12 0; S57: /tmp/s57)
 """
 
@@ -64,11 +67,11 @@ def episodes_of(root: Path) -> list[dict[str, np.ndarray]]:
     return [{k: v[ep == e] for k, v in cols.items()} for e in np.unique(ep)]
 
 
-def step_outcomes(out: Path, params, experts) -> None:
+def step_outcomes(out: Path, params, experts, batches: range = range(BATCHES)) -> None:
     sc = params.corrector.search
     dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
     (out / "outcomes").mkdir(parents=True, exist_ok=True)
-    for b in range(BATCHES):
+    for b in batches:
         f = out / "outcomes" / f"{sc.seed + b}.npz"
         if f.exists():
             continue
@@ -76,12 +79,12 @@ def step_outcomes(out: Path, params, experts) -> None:
         off, win = candidate_outcomes(experts, params, seed=sc.seed + b, num_envs=100, disturbance=dist,
                                       top_k=sc.top_k)
         np.savez(f, off=off, win=win)
-        print(f"outcomes batch {b + 1}/{BATCHES}: {time.time() - t:.0f} s, zero wins {win[0].mean():.2f}", flush=True)
+        print(f"outcomes batch {b + 1}/{batches.stop}: {time.time() - t:.0f} s, zero wins {win[0].mean():.2f}", flush=True)
 
 
-def load_outcomes(out: Path, params) -> tuple[np.ndarray, np.ndarray]:
+def load_outcomes(out: Path, params, batches: range = range(BATCHES)) -> tuple[np.ndarray, np.ndarray]:
     sc = params.corrector.search
-    z = [np.load(out / "outcomes" / f"{sc.seed + b}.npz") for b in range(BATCHES)]
+    z = [np.load(out / "outcomes" / f"{sc.seed + b}.npz") for b in batches]
     return np.concatenate([a["off"] for a in z], 1), np.concatenate([a["win"] for a in z], 1)
 
 
@@ -144,12 +147,36 @@ def step_bc8000(out: Path, params, experts, s57: Path) -> None:
     train(out, "bc8000", root, params, experts)
 
 
+def step_bc_zf8000(out: Path, params, experts) -> None:
+    """The 8000-start point of ``success_zero``: seeds 50000-50079 x 100."""
+    sc = params.corrector.search
+    cand = candidates(params)
+    batches = range(2 * BATCHES)
+    off, win = load_outcomes(out, params, batches)
+    zf = np.argmin(off + FAIL_PENALTY * ~win, axis=0)
+    zf = np.where(win[0], 0, zf)
+    print(f"8000: zero wins {win[0].mean():.4f}, zero labels {(zf == 0).mean():.4f}", flush=True)
+    root = out / "search_zf8000"
+    if not (root / "start").is_dir():
+        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
+        eps = []
+        for b in batches:
+            eps += _frames(experts, params, sc.seed + b, 100, cand[zf[b * 100:(b + 1) * 100]], dist)
+        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
+               "touchdown_offset_median_zero": float(np.median(off[0])),
+               "touchdown_offset_median_best": float(np.median(off[zf, np.arange(off.shape[1])])),
+               "share_zero_label": float((zf == 0).mean())}
+        write_search_dataset(root, eps, rep)
+    train(out, "bc_zf8000", root, params, experts)
+
+
 def step_judge(out: Path, params, s57: Path) -> None:
     entries = [
         Entry("hard", Path(CHAIN_DIR), "hard"),
         Entry("bc4000", Path(CHAIN_DIR), "bc", s57 / "bc4000"),
         Entry("bc_zf4000", Path(CHAIN_DIR), "bc", out / "bc_zf4000"),
         Entry("bc8000", Path(CHAIN_DIR), "bc", out / "bc8000"),
+        Entry("bc_zf8000", Path(CHAIN_DIR), "bc", out / "bc_zf8000"),
     ]
     entries = [e for e in entries if e.corrector is None or (e.corrector / "model.zip").exists()]
     res = {}
@@ -179,6 +206,10 @@ def main(out: Path, params_path: Path, s57: Path, steps: list[str]) -> None:
             step_outcomes(out, params, experts)
         elif step == "bc_zf":
             step_bc_zf(out, params, experts, s57)
+        elif step == "outcomes_more":
+            step_outcomes(out, params, experts, range(BATCHES, 2 * BATCHES))
+        elif step == "bc_zf8000":
+            step_bc_zf8000(out, params, experts)
         elif step == "bc8000":
             step_bc8000(out, params, experts, s57)
         elif step == "judge":
