@@ -19,9 +19,10 @@ Steps (each resumes from OUT_DIR):
 4. hard, bc4000 (S57), bc_zf4000 and bc8000 on fresh seeds 2901-2903 x 100: nominal, Table 2, five jumps.
 
 5. (``outcomes_more``, ``bc_zf8000``) the same for 8000 starts: seeds 50000-50079 x 100 -> OUT_DIR/bc_zf8000.
+6. (``bc_cover``) "cover" labels (:func:`cover_labels`) of the first 4000 -> OUT_DIR/bc_cover4000.
 
 Usage: python docs/probes/2026-12-24_s58_zero_first.py OUT_DIR PARAMS S57
-       [outcomes|bc_zf|bc8000|outcomes_more|bc_zf8000|judge]...
+       [outcomes|bc_zf|bc8000|outcomes_more|bc_zf8000|bc_cover|judge]...
 (PARAMS: the params the workspace's data/transitions were harvested with: t12 0; S57: /tmp/s57)
 """
 
@@ -170,6 +171,38 @@ def step_bc_zf8000(out: Path, params, experts) -> None:
     train(out, "bc_zf8000", root, params, experts)
 
 
+def cover_labels(off: np.ndarray, win: np.ndarray) -> np.ndarray:
+    """(n,) "cover" labels: zero where the zero candidate's cycle completes; else, among the candidates whose cycle
+    completed, the one that completes on the most starts needing a correction (fewer distinct labels for bc to
+    choose among); zero where none completed (no candidate is known to work there)."""
+    need = ~win[0]
+    count = win[:, need].sum(1)  # (K,) on how many starts needing a correction each candidate completes
+    pick = np.argmax(np.where(win, count[:, None], -1), axis=0)
+    return np.where(need & win.any(0), pick, 0)
+
+
+def step_bc_cover(out: Path, params, experts) -> None:
+    sc = params.corrector.search
+    cand = candidates(params)
+    off, win = load_outcomes(out, params)
+    lab = cover_labels(off, win)
+    u = np.unique(lab[lab != 0])
+    print(f"cover: zero labels {(lab == 0).mean():.4f}, distinct corrections {len(u)}, "
+          f"top counts {np.sort(np.bincount(lab[lab != 0]))[::-1][:6]}", flush=True)
+    root = out / "search_cover4000"
+    if not (root / "start").is_dir():
+        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
+        eps = []
+        for b in range(BATCHES):
+            eps += _frames(experts, params, sc.seed + b, 100, cand[lab[b * 100:(b + 1) * 100]], dist)
+        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
+               "touchdown_offset_median_zero": float(np.median(off[0])),
+               "touchdown_offset_median_best": float(np.median(off[lab, np.arange(off.shape[1])])),
+               "share_zero_label": float((lab == 0).mean())}
+        write_search_dataset(root, eps, rep)
+    train(out, "bc_cover4000", root, params, experts)
+
+
 def step_judge(out: Path, params, s57: Path) -> None:
     entries = [
         Entry("hard", Path(CHAIN_DIR), "hard"),
@@ -177,6 +210,7 @@ def step_judge(out: Path, params, s57: Path) -> None:
         Entry("bc_zf4000", Path(CHAIN_DIR), "bc", out / "bc_zf4000"),
         Entry("bc8000", Path(CHAIN_DIR), "bc", out / "bc8000"),
         Entry("bc_zf8000", Path(CHAIN_DIR), "bc", out / "bc_zf8000"),
+        Entry("bc_cover4000", Path(CHAIN_DIR), "bc", out / "bc_cover4000"),
     ]
     entries = [e for e in entries if e.corrector is None or (e.corrector / "model.zip").exists()]
     res = {}
@@ -208,6 +242,8 @@ def main(out: Path, params_path: Path, s57: Path, steps: list[str]) -> None:
             step_bc_zf(out, params, experts, s57)
         elif step == "outcomes_more":
             step_outcomes(out, params, experts, range(BATCHES, 2 * BATCHES))
+        elif step == "bc_cover":
+            step_bc_cover(out, params, experts)
         elif step == "bc_zf8000":
             step_bc_zf8000(out, params, experts)
         elif step == "bc8000":
