@@ -278,7 +278,7 @@ def test_search_score_picks_the_label_the_params_name(score, labels):
 
     off = np.array([[0.10, 0.05, 0.30], [0.02, 0.09, 0.10], [0.04, 0.01, 0.20]])  # (K, n) offsets
     win = np.array([[True, True, False], [False, True, False], [True, False, False]])  # (K, n) completed
-    np.testing.assert_array_equal(np.argmin(candidate_scores(off, win.copy(), score), axis=0), labels)
+    np.testing.assert_array_equal(np.argmin(candidate_scores(off, win, score), axis=0), labels)
 
 
 def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
@@ -287,7 +287,7 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     its cycle completes wherever the uncorrected one does, and the report says how often each did."""
     import pyarrow.parquet as pq
 
-    from pipeline.corrector.search import FAIL_PENALTY, candidate_outcomes, candidates
+    from pipeline.corrector.search import candidate_outcomes, candidate_scores, candidates
     from pipeline.data import keys as K
 
     assert params.corrector.search.score == "success"
@@ -310,7 +310,7 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
         disturbance=Disturbance.table2(tuple(params.corrector.rl.disturb_scale)),
         top_k=params.corrector.search.top_k,
     )
-    score = off + FAIL_PENALTY * ~win  # (K, 20)
+    score = candidate_scores(off, win, params.corrector.search.score)  # (K, 20)
     ar = np.arange(20)
     # the same correction gives the same rollout up to float rounding (~3e-8 m measured): each
     # expert acts on the envs in its phase as one batch, and a batch of other size rounds differently

@@ -38,9 +38,9 @@ import numpy as np
 from pipeline.config import CHAIN_DIR, load_params
 from pipeline.corrector.bc import dataset_roots, train_bc
 from pipeline.corrector.search import (
-    FAIL_PENALTY,
     _frames,
     candidate_outcomes,
+    candidate_scores,
     candidates,
     write_search_dataset,
 )
@@ -89,18 +89,39 @@ def load_outcomes(out: Path, params, batches: range = range(BATCHES)) -> tuple[n
     return np.concatenate([a["off"] for a in z], 1), np.concatenate([a["win"] for a in z], 1)
 
 
-def step_bc_zf(out: Path, params, experts, s57: Path) -> None:
+def labels_of(off: np.ndarray, win: np.ndarray, score: str) -> np.ndarray:
+    """(n,) each start's label (candidate index) under a ``corrector.search.score``, as the pipeline picks it."""
+    return np.argmin(candidate_scores(off, win, score), axis=0)
+
+
+def write_and_train(out: Path, name: str, labels: np.ndarray, off: np.ndarray, batches: range, params,
+                    experts) -> None:
+    """The frames of ``labels`` (n,) on the starts of ``batches`` -> OUT/search_<name>/start; bc -> OUT/bc_<name>."""
     sc = params.corrector.search
     cand = candidates(params)
+    root = out / f"search_{name}"
+    if not (root / "start").is_dir():
+        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
+        eps = []
+        for i, b in enumerate(batches):
+            eps += _frames(experts, params, sc.seed + b, 100, cand[labels[i * 100:(i + 1) * 100]], dist)
+        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
+               "touchdown_offset_median_zero": float(np.median(off[0])),
+               "touchdown_offset_median_best": float(np.median(off[labels, np.arange(off.shape[1])])),
+               "share_zero_label": float((labels == 0).mean())}
+        write_search_dataset(root, eps, rep)
+    train(out, f"bc_{name}", root, params, experts)
+
+
+def step_bc_zf(out: Path, params, experts, s57: Path) -> None:
     off, win = load_outcomes(out, params)
-    present = np.argmin(off + FAIL_PENALTY * ~win, axis=0)
-    zf = np.where(win[0], 0, present)
+    present, zf = labels_of(off, win, "success"), labels_of(off, win, "success_zero")
     # check: the present labels are session 57's dataset labels (its first frame of each start)
     tab = read_table(s57 / "search4000" / "start")
     ep = np.asarray(tab.column("episode_index").to_pylist())
     lab = np.asarray(tab.column(K.TEACHER).to_pylist())
     first = np.stack([lab[np.flatnonzero(ep == e)[0]] for e in np.unique(ep)])
-    ok = np.allclose(first, cand[present][: len(first)])
+    ok = np.allclose(first, candidates(params)[present][: len(first)])
     print(f"present labels reproduce session 57's: {ok} ({len(first)} episodes)", flush=True)
     stats = {
         "starts": int(off.shape[1]),
@@ -111,19 +132,8 @@ def step_bc_zf(out: Path, params, experts, s57: Path) -> None:
         "present_reproduced": bool(ok),
     }
     print(stats, flush=True)
-    root = out / "search_zf4000"
-    if not (root / "start").is_dir():
-        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
-        eps = []
-        for b in range(BATCHES):
-            eps += _frames(experts, params, sc.seed + b, 100, cand[zf[b * 100:(b + 1) * 100]], dist)
-        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
-               "touchdown_offset_median_zero": float(np.median(off[0])),
-               "touchdown_offset_median_best": float(np.median(off[zf, np.arange(off.shape[1])])),
-               "share_zero_label": stats["zf_zero_label"]}
-        write_search_dataset(root, eps, rep)
     (out / "zf_stats.json").write_text(json.dumps(stats, indent=2))
-    train(out, "bc_zf4000", root, params, experts)
+    write_and_train(out, "zf4000", zf, off, range(BATCHES), params, experts)
 
 
 def train(out: Path, label: str, search: Path, params, experts) -> None:
@@ -150,25 +160,11 @@ def step_bc8000(out: Path, params, experts, s57: Path) -> None:
 
 def step_bc_zf8000(out: Path, params, experts) -> None:
     """The 8000-start point of ``success_zero``: seeds 50000-50079 x 100."""
-    sc = params.corrector.search
-    cand = candidates(params)
     batches = range(2 * BATCHES)
     off, win = load_outcomes(out, params, batches)
-    zf = np.argmin(off + FAIL_PENALTY * ~win, axis=0)
-    zf = np.where(win[0], 0, zf)
+    zf = labels_of(off, win, "success_zero")
     print(f"8000: zero wins {win[0].mean():.4f}, zero labels {(zf == 0).mean():.4f}", flush=True)
-    root = out / "search_zf8000"
-    if not (root / "start").is_dir():
-        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
-        eps = []
-        for b in batches:
-            eps += _frames(experts, params, sc.seed + b, 100, cand[zf[b * 100:(b + 1) * 100]], dist)
-        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
-               "touchdown_offset_median_zero": float(np.median(off[0])),
-               "touchdown_offset_median_best": float(np.median(off[zf, np.arange(off.shape[1])])),
-               "share_zero_label": float((zf == 0).mean())}
-        write_search_dataset(root, eps, rep)
-    train(out, "bc_zf8000", root, params, experts)
+    write_and_train(out, "zf8000", zf, off, batches, params, experts)
 
 
 def cover_labels(off: np.ndarray, win: np.ndarray) -> np.ndarray:
@@ -182,25 +178,11 @@ def cover_labels(off: np.ndarray, win: np.ndarray) -> np.ndarray:
 
 
 def step_bc_cover(out: Path, params, experts) -> None:
-    sc = params.corrector.search
-    cand = candidates(params)
     off, win = load_outcomes(out, params)
     lab = cover_labels(off, win)
-    u = np.unique(lab[lab != 0])
-    print(f"cover: zero labels {(lab == 0).mean():.4f}, distinct corrections {len(u)}, "
+    print(f"cover: zero labels {(lab == 0).mean():.4f}, distinct corrections {len(np.unique(lab[lab != 0]))}, "
           f"top counts {np.sort(np.bincount(lab[lab != 0]))[::-1][:6]}", flush=True)
-    root = out / "search_cover4000"
-    if not (root / "start").is_dir():
-        dist = Disturbance.table2(tuple(params.corrector.rl.disturb_scale))
-        eps = []
-        for b in range(BATCHES):
-            eps += _frames(experts, params, sc.seed + b, 100, cand[lab[b * 100:(b + 1) * 100]], dist)
-        rep = {"starts": len(eps), "seed": sc.seed, "candidates": len(cand), "grid": list(sc.grid),
-               "touchdown_offset_median_zero": float(np.median(off[0])),
-               "touchdown_offset_median_best": float(np.median(off[lab, np.arange(off.shape[1])])),
-               "share_zero_label": float((lab == 0).mean())}
-        write_search_dataset(root, eps, rep)
-    train(out, "bc_cover4000", root, params, experts)
+    write_and_train(out, "cover4000", lab, off, range(BATCHES), params, experts)
 
 
 def step_judge(out: Path, params, s57: Path) -> None:
