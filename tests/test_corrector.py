@@ -226,6 +226,31 @@ def test_rl_writes_the_corrector_best_on_validation(bc_dir, tmp_path):
     assert again == pytest.approx(best)
 
 
+def test_rl_gated_selection_writes_the_bc_start_unless_beaten_beyond_noise(bc_dir, tmp_path):
+    """``corrector.rl.select.min_gain_se``: with a gate no PPO update can pass, the corrector written is
+    the BC start itself (selected at step 0, BC's weights), though PPO ran."""
+    import torch
+
+    from pipeline.corrector.net import load_corrector
+
+    raw = yaml.safe_load((ROOT / "params.yaml").read_text())
+    raw["corrector"]["rl"]["select"] = {"every": 1, "episodes": 20, "seed": 8000, "disturb_scale": 1.0,
+                                        "min_gain_se": 1e6}  # fmt: skip
+    raw["corrector"]["rl"]["ppo"]["learning_rate"] = 0.01
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    out = tmp_path / "rl"
+    jump("train-corrector", "rl", "--bc", str(bc_dir), "--controller", str(RELEASE), "--out", str(out),
+         "--timesteps", "12800", "--params", str(path))  # fmt: skip
+    sel = json.loads((out / "meta.json").read_text())["selected"]
+    assert sel["timesteps"] == 0 and sel["min_gain_se"] == 1e6
+    assert len(sel["validation"]) == 4  # the start, two updates, the last corrector: all scored
+    rl, bc = (load_corrector(d).model.policy.state_dict() for d in (out, bc_dir))
+    assert set(rl) == set(bc)
+    assert all(torch.equal(rl[k], bc[k]) for k in bc if k != "log_std")  # log_std: PPO's exploration
+    assert len((out / "curve.csv").read_text().splitlines()) == 1 + 2  # PPO did run its 2 updates
+
+
 @pytest.mark.parametrize("variant", ["teacher", "bc"])
 def test_evaluate_variant_reports_corrections_per_joint(variant, bc_dir, tmp_path):
     out = tmp_path / "cell.json"

@@ -635,3 +635,56 @@ def test_the_robust_flight_leg_explores_from_its_reset_log_std(tmp_path):
         off.robust_leg("pushoff"), "pushoff", robust_leg=True
     )
     assert metas["flight"]["params_hash"] != params_hash(off.robust_leg("flight"), "flight", robust_leg=True)
+
+
+def _outcomes(n: int = 300, *, won: int = 150, gained: int = 0, lost: int = 0) -> np.ndarray:
+    """(n,) scripted validation outcomes: the start completes episodes [0, won); a later policy
+    ``gained`` episodes after those and ``lost`` of the start's first ones."""
+    o = np.zeros(n)
+    o[: won + gained] = 1
+    o[:lost] = 0
+    return o
+
+
+@pytest.mark.parametrize(
+    ("min_gain_se", "later", "kept"),
+    [
+        (0.0, _outcomes(gained=10, lost=5), 100),  # +0.017: the highest score, so kept without the gate
+        (2.0, _outcomes(gained=10, lost=5), 0),  # ... and within 2 paired SE (0.013) of the start: not
+        (2.0, _outcomes(gained=30), 100),  # +0.10, 2 SE 0.035: beyond the noise, kept
+        (2.0, _outcomes(gained=20, lost=20), 0),  # a tie: the start stays
+    ],
+)
+def test_select_keeps_a_policy_only_beyond_the_paired_noise_of_its_start(min_gain_se, later, kept):
+    """``corrector.rl.select.min_gain_se``: a policy replaces the run's start (the BC corrector) only where
+    it completes more validation episodes than the start by more than that many paired standard errors
+    on the same episodes; 0 keeps the highest score. The start's outcomes survive a checkpoint, so a
+    resumed run is gated against the same start."""
+    import tempfile
+    from types import SimpleNamespace
+
+    from pipeline.experts.ppo import KeepBest
+
+    script = {0: _outcomes(), 100: later, 200: _outcomes(lost=40)}
+
+    class Scripted(KeepBest):
+        def evaluate(self):
+            return float(script[self.num_timesteps].mean()), script[self.num_timesteps]
+
+    def selection() -> Scripted:
+        sel = Scripted(1, min_gain_se=min_gain_se)
+        sel.model = SimpleNamespace(get_env=lambda: None, policy=SimpleNamespace(state_dict=lambda: {}))
+        return sel
+
+    sel = selection()
+    sel.num_timesteps = 0
+    sel.check()
+    with tempfile.TemporaryDirectory() as d:
+        sel.save_state(Path(d))
+        sel = selection()
+        sel.load_state(Path(d))
+    for t in (100, 200):
+        sel.num_timesteps = t
+        sel.check()
+    assert [t for t, _ in sel.history] == [0, 100, 200]
+    assert sel.best["timesteps"] == kept

@@ -487,16 +487,23 @@ class CorrectorSelectConfig:
     seed ``seed`` (a stream no training or evaluation draws) with Table 2 errors x ``disturb_scale``,
     ``corrector.rl.cycles`` jump cycles each; the corrector written is the one whose chains complete
     their cycles most often (the BC start itself when no PPO update beats it). Training itself is
-    unchanged (the validation draws nothing from its generators)."""
+    unchanged (the validation draws nothing from its generators). With ``min_gain_se`` > 0 a PPO
+    corrector is a candidate only where it completes more chains than the BC start by more than
+    ``min_gain_se`` paired standard errors (the same chains, pair by pair); 0: any gain."""
 
     every: int = 50
     episodes: int = 300
     seed: int = 8000
     disturb_scale: float = 1.0
+    min_gain_se: float = 0.0
 
     def __post_init__(self) -> None:
         if self.every < 1 or self.episodes < 1:
             raise ConfigError("params.yaml: 'corrector.rl.select.every' and 'episodes' must be >= 1")
+        if not self.min_gain_se >= 0:
+            raise ConfigError(
+                f"params.yaml: 'corrector.rl.select.min_gain_se' must be >= 0, got {self.min_gain_se}"
+            )
         if self.disturb_scale < 0:
             raise ConfigError(
                 f"params.yaml: 'corrector.rl.select.disturb_scale' must be >= 0, got {self.disturb_scale}"

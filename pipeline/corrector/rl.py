@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
@@ -21,7 +22,7 @@ from pipeline.corrector.bc import corrector_meta
 from pipeline.corrector.env import CorrectorEnv
 from pipeline.corrector.net import NetworkCorrector, make_corrector_ppo
 from pipeline.errors import JumpError
-from pipeline.experts.chain import chain_success
+from pipeline.experts.chain import chain_outcomes
 from pipeline.experts.ppo import KeepBest, UpdateLogger, UpdateThreads, configure_torch
 from pipeline.io.artifacts import finish_run, resume_run, save_run
 from pipeline.task.disturbance import Disturbance
@@ -84,20 +85,21 @@ class CorrectorOnValidation(KeepBest):
     the current deterministic corrector (its meta ``meta``: windows, first cycle only, ...) runs
     ``episodes`` composed chains of ``experts`` from starts of seed ``seed`` with Table 2 errors x
     ``disturb_scale``, ``corrector.rl.cycles`` jump cycles each; the score is the share that
-    completes them (:func:`pipeline.experts.chain.chain_success`, the matrix's success rule). The BC
+    completes them (:func:`pipeline.experts.chain.chain_outcomes`, the matrix's success rule). The BC
     start is scored first, when a run starts (not again when it resumes), so PPO's corrector is
-    written only where it beats it."""
+    written only where it beats it; with ``min_gain_se`` > 0, only where it beats it by more than that
+    many paired standard errors on the same chains (:class:`pipeline.experts.ppo.KeepBest`)."""
 
     def __init__(self, experts: dict[int, Any], params: Params, meta: dict[str, Any]) -> None:
         cfg = params.corrector.rl.select
         if cfg is None:
             raise JumpError("corrector.rl.select is not set")
-        super().__init__(cfg.every)
+        super().__init__(cfg.every, min_gain_se=cfg.min_gain_se)
         self.experts, self.params, self.cfg, self.meta = experts, params, cfg, meta
         self.cycles = params.corrector.rl.cycles
 
-    def score(self) -> float:
-        return chain_success(
+    def evaluate(self) -> tuple[float, np.ndarray]:
+        won = chain_outcomes(
             self.experts,
             self.params,
             disturbance=Disturbance.table2(self.cfg.disturb_scale),
@@ -106,6 +108,10 @@ class CorrectorOnValidation(KeepBest):
             seed=self.cfg.seed,
             corrector=NetworkCorrector(self.model, self.meta),
         )
+        return float(won.mean()), won
+
+    def score(self) -> float:
+        return self.evaluate()[0]
 
     def selection_meta(self) -> dict[str, Any]:
         return {"episodes": self.cfg.episodes, "seed": self.cfg.seed,

@@ -42,7 +42,12 @@ class Survival:
         return self.finished
 
 
-def chain_success(
+def chain_success(experts: dict[int, Any], params: Params, **kw: Any) -> float:
+    """The share of :func:`chain_outcomes` (its keyword arguments) that completed their cycles."""
+    return float(chain_outcomes(experts, params, **kw).mean())
+
+
+def chain_outcomes(
     experts: dict[int, Any],
     params: Params,
     *,
@@ -51,13 +56,14 @@ def chain_success(
     episodes: int = 100,
     seed: int = 0,
     corrector: Any = None,
-) -> float:
-    """Share of ``episodes`` envs (seed ``seed``) whose composed chain (``experts``: {1: push-off,
-    2: flight, 3: landing}, hard switching or ``corrector``, ``disturbance`` on each start; None:
-    nominal) completes ``cycles`` jump cycles without a fall: the matrix's success rule
-    (``pipeline.evaluation.matrix``), for judging a chain (or a corrector) inside training."""
+) -> np.ndarray:
+    """(episodes,) bool, per env of ``episodes`` (seed ``seed``): whether its composed chain (``experts``:
+    {1: push-off, 2: flight, 3: landing}, hard switching or ``corrector``, ``disturbance`` on each start;
+    None: nominal) completed ``cycles`` jump cycles without a fall: the matrix's success rule
+    (``pipeline.evaluation.matrix``), for judging a chain (or a corrector) inside training; per env, so
+    that two controllers on the same starts can be compared pair by pair."""
     kw = {} if disturbance is None else {"disturbance": disturbance}
     ctl = ComposedController(experts, params, num_envs=episodes, seed=seed, corrector=corrector, **kw)
     probe = Survival(episodes, cycles)
     rollout(ctl, [probe], max_steps=int(round(cycles * CYCLE_SECONDS / params.env.control_dt)))
-    return float(probe.success.mean())
+    return probe.success.copy()

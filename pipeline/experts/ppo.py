@@ -10,6 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
@@ -57,18 +58,30 @@ class KeepBest(BaseCallback):
     copy of it and its observation statistics when the score is at least the best so far (a tie keeps
     the later, longer-trained policy: a saturated validation would otherwise keep the first policy to
     reach it). :meth:`restore` puts the best back at the end. The score must draw nothing from the
-    training generators."""
+    training generators.
 
-    def __init__(self, every: int) -> None:
+    With ``min_gain_se`` > 0 and per-episode outcomes (:meth:`evaluate`), a policy is kept only where it
+    beats the *first* one scored (the run's start, e.g. the BC corrector) by more than ``min_gain_se``
+    paired standard errors on the same validation episodes: the best of many noisy scores is otherwise
+    a lucky draw more often than a better policy (docs/experiments.md, 2026-12-24, session 59)."""
+
+    def __init__(self, every: int, *, min_gain_se: float = 0.0) -> None:
         super().__init__()
         self.every = every
+        self.min_gain_se = float(min_gain_se)
         self.updates = 0
         self.best: dict[str, Any] | None = None
         self.history: list[list[float]] = []
+        self.reference: np.ndarray | None = None  # (episodes,) outcomes of the first policy scored
 
     def score(self) -> float:
         """The current policy's validation score (higher is better)."""
         raise NotImplementedError
+
+    def evaluate(self) -> tuple[float, np.ndarray | None]:
+        """The score and, where the validation has them, its (episodes,) per-episode outcomes (the
+        same episodes every time, so two policies are compared pair by pair). Default: :meth:`score`."""
+        return self.score(), None
 
     def selection_meta(self) -> dict[str, Any]:
         """What the validation was (episodes, seed, ...), for the meta :meth:`restore` returns."""
@@ -86,8 +99,16 @@ class KeepBest(BaseCallback):
         """Score the current policy; keep it if it is the best so far. Returns its score."""
         venv = self.model.get_env()
         rms = copy.deepcopy(venv.obs_rms) if isinstance(venv, VecNormalize) and venv.norm_obs else None
-        score = float(self.score())
+        first = not self.history
+        score, per = self.evaluate()
+        score = float(score)
         self.history.append([int(self.num_timesteps), round(score, 4)])
+        if first and per is not None:
+            self.reference = np.asarray(per, float)
+        elif self.min_gain_se > 0 and per is not None and self.reference is not None:
+            gain, se = paired_gain(np.asarray(per, float), self.reference)
+            if not gain > self.min_gain_se * se:
+                return score  # not beyond the paired noise of the start: not kept
         if self.best is None or score >= self.best["score"]:  # ties: the later (longer-trained) policy
             self.best = {
                 "score": score,
@@ -106,20 +127,34 @@ class KeepBest(BaseCallback):
         venv = self.model.get_env()
         if self.best["obs_rms"] is not None:
             venv.obs_rms = self.best["obs_rms"]
-        return {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
-                "validation": self.history, **self.selection_meta()}  # fmt: skip
+        out = {"timesteps": self.best["timesteps"], "validation_success": self.best["score"],
+               "validation": self.history, **self.selection_meta()}  # fmt: skip
+        if self.min_gain_se > 0:  # only then: runs without the gate keep their meta
+            out["min_gain_se"] = self.min_gain_se
+        return out
 
     STATE_FILE = "select.pt"
 
     def save_state(self, d: Path) -> None:
         """The selection so far (the best policy, its statistics, the scores) into a checkpoint."""
-        torch.save({"updates": self.updates, "best": self.best, "history": self.history}, d / self.STATE_FILE)
+        state = {"updates": self.updates, "best": self.best, "history": self.history}
+        torch.save({**state, "reference": self.reference}, d / self.STATE_FILE)
 
     def load_state(self, d: Path) -> None:
         """Go on with the selection a checkpoint holds (a resumed run selects over the whole run)."""
         if (d / self.STATE_FILE).exists():
             s = torch.load(d / self.STATE_FILE, weights_only=False)
             self.updates, self.best, self.history = s["updates"], s["best"], s["history"]
+            self.reference = s.get("reference")
+
+
+def paired_gain(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """The mean of ``a - b`` (two (n,) outcome arrays on the same episodes) and its standard error."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.shape != b.shape or a.ndim != 1 or a.size < 2:
+        raise ValueError(f"paired outcomes need two (n >= 2,) arrays of one shape, got {a.shape}, {b.shape}")
+    d = a - b
+    return float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size))
 
 
 class UpdateLogger(BaseCallback):
