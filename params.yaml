@@ -303,17 +303,17 @@ corrector:
   # cycle (docs/experiments.md, 2026-12-21); BC and the two-cycle PPO train with it, its meta keeps it.
   first_cycle_only: true
   teacher:                # BC label: ramp from the outgoing to the incoming expert after each switch
-    ramp_steps: {t31: 3, t12: 3, t23: 0}   # steps (0: no label); see docs/experiments.md
+    ramp_steps: {t31: 3, t12: 0, t23: 0}   # steps (0: no label); see docs/experiments.md
   search:                 # the start's window: labels found by search on copies of the start
     grid: [-0.6, -0.3, 0.0, 0.3, 0.6]      # j3, j4 candidates x max_correction (24 + zero)
     starts_smoke: 20
-    starts_full: 1000
+    starts_full: 4000
     seed: 50000           # searched starts: seeds 50000, 50001, ... (one per 100 envs)
     # label by the cycle's success (then the touchdown offset), not by the offset alone: the oracle
     # completes Table 2 0.793 of probe starts, with offset labels 0.713 (docs/experiments.md).
-    # success_zero (the zero correction wherever its own cycle completes) made bc better than hard switching,
-    # but its PPO fine-tuning fell below the release on fresh seeds: rejected (session 58, docs/experiments.md)
-    score: success
+    # success_zero: the zero correction wherever its own cycle completes; it made bc no worse than hard
+    # switching on every seed set, where success labels left bc below it (sessions 58-59, docs/experiments.md)
+    score: success_zero
     top_k: 5              # the cycle runs for the zero candidate and the 5 of the smallest offset
     max_steps: 300        # control steps a candidate's cycle may take (3 s; a cycle takes ~1.4 s)
   net:
@@ -353,7 +353,10 @@ corrector:
     # start, then every `every` updates, `episodes` chains of seed `seed` (no training or evaluation draws
     # it), Table 2 x disturb_scale, `cycles` cycles each; the one completing them most often is written.
     # null: the last. Without it the RL corrector fell below its BC start on the matrix (0.613 vs 0.663).
-    select: {every: 50, episodes: 300, seed: 8000, disturb_scale: 1.0}
+    # min_gain_se: a PPO corrector is kept only where it completes more of those chains than the BC start by
+    # more than that many paired standard errors (0: any gain); PPO from a BC at its validation's level fell
+    # on it, and the best of 20 noisy checkpoints was kept (docs/experiments.md, session 59)
+    select: {every: 50, episodes: 300, seed: 8000, disturb_scale: 1.0, min_gain_se: 2.0}
     checkpoint_every: 10
     ppo:
       n_steps: 64
