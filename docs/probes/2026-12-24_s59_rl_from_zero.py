@@ -6,6 +6,9 @@ This asks which part of PPO's objective pulls it away, by the validation curve o
 evaluation seed is drawn): e.g. `corrector.rl.touchdown_bonus=0` (the touchdown-offset bonus is the
 `offset` proxy that `success_zero` labels leave out).
 
+Ran (docs/experiments.md, session 59): corrector.rl.touchdown_bonus=0; corrector.net.log_std_init=-3.0;
+corrector.rl.critic_warmup_updates=100 corrector.rl.lr_ramp_updates=200. Each fell as session 58's run did.
+
 Usage (repo root):
     python docs/probes/2026-12-24_s59_rl_from_zero.py BC_DIR OUT_DIR TOTAL [dotted.key=yaml ...]
 """
