@@ -308,17 +308,18 @@ def test_search_score_picks_the_label_the_params_name(score, labels):
 
 def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, params):
     """Every start's label is one of the candidates, and on a copy of that start it scores at least as
-    well as no correction (the search's argmin, re-run on copies): with ``score: success`` (params.yaml)
-    its cycle completes wherever the uncorrected one does, and the report says how often each did."""
+    well as no correction (the search's argmin, re-run on copies): with a success score (params.yaml:
+    ``success_zero``) its cycle completes wherever the uncorrected one does, and the report says how
+    often each did; ``success_zero`` labels no correction wherever the uncorrected cycle completes."""
     import pyarrow.parquet as pq
 
     from pipeline.corrector.search import candidate_outcomes, candidate_scores, candidates
     from pipeline.data import keys as K
 
-    assert params.corrector.search.score == "success"
+    assert params.corrector.search.score in ("success", "success_zero")
     root = bc_dir.parent / "search" / "start"
     info = json.loads((root / "search.json").read_text())
-    assert info["starts"] == 20 and info["score"] == "success"
+    assert info["starts"] == 20 and info["score"] == params.corrector.search.score
     assert info["share_success_best"] >= info["share_success_zero"]
     table = pq.read_table(sorted((root / "data").glob("*/*.parquet"))[0])
     labels = np.array(table.column(K.TEACHER).to_pylist())
@@ -341,6 +342,8 @@ def test_search_labels_are_candidates_that_beat_no_correction_on_copies(bc_dir, 
     # expert acts on the envs in its phase as one batch, and a batch of other size rounds differently
     assert (score[k, ar] <= score[0] + 1e-6).all() and (win[k, ar] >= win[0]).all()
     assert np.isclose(win[k, ar].mean(), info["share_success_best"])
+    if params.corrector.search.score == "success_zero":
+        assert (k[win[0]] == 0).all() and np.isclose((k == 0).mean(), info["share_zero_label"])
 
 
 def test_success_is_run_for_the_zero_and_the_top_k_offsets_only(params):
