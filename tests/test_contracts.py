@@ -120,7 +120,12 @@ def test_release_corrector_copies_both_variants(tmp_path):
     release_corrector(RELEASE / "corrector", tmp_path / "c")
     for v in ("bc", "rl"):
         assert _md5(tmp_path / "c" / v / "model.zip") == _md5(RELEASE / "corrector" / v / "model.zip")
-    assert "correctors" in (tmp_path / "c" / "MODEL_CARD.md").read_text()
+    card = (tmp_path / "c" / "MODEL_CARD.md").read_text()
+    assert "correctors" in card
+    gate = json.loads((RELEASE / "corrector" / "rl" / "meta.json").read_text())["selected"].get("min_gain_se")
+    if gate:  # the card says the rl corrector was kept by the gate, not as the best score
+        rl_line = next(line for line in card.splitlines() if line.startswith("- **rl**"))
+        assert f"more than {gate:g} paired standard errors" in rl_line and "best of" not in rl_line
     with pytest.raises(JumpError, match="no trained corrector"):
         release_corrector(tmp_path / "none", tmp_path / "d")
 

@@ -207,10 +207,16 @@ def release_corrector(src: Path, dst: Path) -> None:
         sel = meta.get("selected")
         if sel:  # corrector.rl.select: the policy written is the best on validation, not the last
             n = len(sel["validation"])
-            figures += (f"; the policy of step {sel['timesteps']} (best of {n} on validation: "
+            gate = sel.get("min_gain_se")
+            best = "kept among" if gate else "best of"
+            figures += (f"; the policy of step {sel['timesteps']} ({best} {n} on validation: "
                         f"{sel['validation_success']:.3f} of {sel['episodes']} chains, seed {sel['seed']}, "
                         f"Table 2 x {sel['disturb_scale']}, {sel['cycles']} cycles; the BC start "
-                        f"{sel['validation'][0][1]:.3f})")  # fmt: skip
+                        f"{sel['validation'][0][1]:.3f}"
+                        + (f"; a PPO policy only where it beat the BC start by more than {gate:g} paired "
+                           f"standard errors, the highest score {max(v for _, v in sel['validation']):.3f}"
+                           if gate else "")
+                        + ")")  # fmt: skip
         lines.append(f"- **{v}**: {figures}; wall {wall:.0f} s")
     # BC's seed is the pipeline's (params `seed`), the one the harvest drew its windows with
     bc_seed = json.loads((src / "bc" / "meta.json").read_text()).get("seed", "?")
