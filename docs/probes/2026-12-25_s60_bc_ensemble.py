@@ -22,7 +22,7 @@ from pipeline.config import load_params
 from pipeline.corrector.bc import dataset_roots, train_bc
 from pipeline.corrector.net import load_corrector
 from pipeline.experts.policy import load_experts
-from pipeline.task.disturbance import Disturbance, NOMINAL
+from pipeline.task.disturbance import NOMINAL, Disturbance
 
 params = load_params(Path("params.yaml"))
 CONDITIONS = {"table2": (Disturbance.table2(1.0), 1), "nominal": (NOMINAL, 1), "five": (NOMINAL, 5)}
@@ -61,16 +61,29 @@ def main(out: Path, m: int, seeds: list[int]) -> None:
             kw = dict(episodes=100, seed=s, max_time=6.0, disturbance=dist, outcomes=True, cycles=cycles)
             matrix.make_corrector = real
             res["hard"].append(matrix.evaluate(Path("models/chain"), params, variant="hard", **kw)["success"])
-            res["bc"].append(matrix.evaluate(Path("models/chain"), params, variant="bc",
-                                             corrector_dir=Path("models/corrector/bc"), **kw)["success"])
+            res["bc"].append(
+                matrix.evaluate(
+                    Path("models/chain"),
+                    params,
+                    variant="bc",
+                    corrector_dir=Path("models/corrector/bc"),
+                    **kw,
+                )["success"]
+            )
             matrix.make_corrector = lambda v, c, d: ens
-            res["ensemble"].append(matrix.evaluate(Path("models/chain"), params, variant="bc", **kw)["success"])
+            res["ensemble"].append(
+                matrix.evaluate(Path("models/chain"), params, variant="bc", **kw)["success"]
+            )
         matrix.make_corrector = real
         a = {k: np.concatenate(v).astype(int) for k, v in res.items()}
-        per = "; ".join(f"{k} {' / '.join(f'{x.mean():.2f}' for x in v)} ({a[k].mean():.3f})" for k, v in res.items())
+        per = "; ".join(
+            f"{k} {' / '.join(f'{x.mean():.2f}' for x in v)} ({a[k].mean():.3f})" for k, v in res.items()
+        )
         pair = "; ".join(
             f"ensemble vs {k} {(a['ensemble'] - a[k]).mean():+.3f} +- "
-            f"{(a['ensemble'] - a[k]).std(ddof=1) / np.sqrt(a[k].size):.3f}" for k in ("hard", "bc"))
+            f"{(a['ensemble'] - a[k]).std(ddof=1) / np.sqrt(a[k].size):.3f}"
+            for k in ("hard", "bc")
+        )
         print(f"{cond} (M {m}): {per}; {pair}", flush=True)
 
 

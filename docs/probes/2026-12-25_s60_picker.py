@@ -65,8 +65,18 @@ def load(search: Path, outcomes: Path) -> tuple[np.ndarray, np.ndarray, np.ndarr
 
 
 class MLP:
-    def __init__(self, x: np.ndarray, off: np.ndarray, win: np.ndarray, known: np.ndarray, *, epochs: int = 200,
-                 seed: int = 0, hidden: int = 256, wd: float = 1e-4) -> None:
+    def __init__(
+        self,
+        x: np.ndarray,
+        off: np.ndarray,
+        win: np.ndarray,
+        known: np.ndarray,
+        *,
+        epochs: int = 200,
+        seed: int = 0,
+        hidden: int = 256,
+        wd: float = 1e-4,
+    ) -> None:
         self.mu = x.mean(0)
         self.sd = np.where(x.std(0) < 1e-3, 1.0, x.std(0))
         xt = torch.as_tensor((x - self.mu) / self.sd, dtype=torch.float32)
@@ -75,17 +85,24 @@ class MLP:
         ot = torch.as_tensor(np.minimum(off, CAP), dtype=torch.float32)
         torch.manual_seed(seed)
         k = off.shape[1]
-        self.net = (torch.nn.Sequential(torch.nn.Linear(x.shape[1], hidden), torch.nn.ELU(),
-                                        torch.nn.Linear(hidden, hidden), torch.nn.ELU(),
-                                        torch.nn.Linear(hidden, 2 * k))
-                    if hidden else torch.nn.Linear(x.shape[1], 2 * k))  # hidden 0: logistic / linear
+        self.net = (
+            torch.nn.Sequential(
+                torch.nn.Linear(x.shape[1], hidden),
+                torch.nn.ELU(),
+                torch.nn.Linear(hidden, hidden),
+                torch.nn.ELU(),
+                torch.nn.Linear(hidden, 2 * k),
+            )
+            if hidden
+            else torch.nn.Linear(x.shape[1], 2 * k)
+        )  # hidden 0: logistic / linear
         opt = torch.optim.Adam(self.net.parameters(), lr=1e-3, weight_decay=wd)
         bce = torch.nn.BCEWithLogitsLoss(reduction="none")
         n = len(x)
         for e in range(epochs):
             perm = np.random.default_rng([seed, e]).permutation(n)
             for i in range(0, n, 128):
-                b = perm[i:i + 128]
+                b = perm[i : i + 128]
                 out = self.net(xt[b])
                 lw = (bce(out[:, :k], wt[b]) * kt[b]).sum() / kt[b].sum()
                 lo = ((out[:, k:] - ot[b]) ** 2).mean()
@@ -98,7 +115,7 @@ class MLP:
     def p_win(self, x: np.ndarray) -> np.ndarray:
         with torch.no_grad():
             out = self.net(torch.as_tensor((x - self.mu) / self.sd, dtype=torch.float32))
-        return torch.sigmoid(out[:, :self.k]).numpy()
+        return torch.sigmoid(out[:, : self.k]).numpy()
 
 
 class KNN:
@@ -110,8 +127,8 @@ class KNN:
 
     def p_win(self, x: np.ndarray) -> np.ndarray:
         q = (x - self.mu) / self.sd
-        d = (q ** 2).sum(1)[:, None] + (self.x ** 2).sum(1)[None] - 2 * q @ self.x.T
-        nn = np.argsort(d, axis=1)[:, :self.kk]
+        d = (q**2).sum(1)[:, None] + (self.x**2).sum(1)[None] - 2 * q @ self.x.T
+        nn = np.argsort(d, axis=1)[:, : self.kk]
         w, kn = self.win[nn], self.known[nn]  # (m, k, 25)
         return (w.sum(1) + 0.5) / (kn.sum(1) + 1.0)  # a prior of 1/2 where seldom run
 
@@ -127,14 +144,19 @@ def offline(x, off, win, known) -> None:
     r = np.arange(HELD)
     zero_rate = win[te, 0].mean()
     some = (win[te] & known[te]).any(1).mean()
-    print(f"held-out {HELD} starts (Table 2 x U(0, 1.5)): zero completes {zero_rate:.3f}; some run candidate "
-          f"completes {some:.3f}", flush=True)
+    print(
+        f"held-out {HELD} starts (Table 2 x U(0, 1.5)): zero completes {zero_rate:.3f}; some run candidate "
+        f"completes {some:.3f}",
+        flush=True,
+    )
     for ntr in (1000, 2000, 4000, n - HELD):
         tr = np.arange(ntr)
-        models = {"mlp": MLP(x[tr], off[tr], win[tr], known[tr]),
-                  "linear": MLP(x[tr], off[tr], win[tr], known[tr], hidden=0),
-                  "knn25": KNN(x[tr], win[tr], known[tr], k=25),
-                  "knn100": KNN(x[tr], win[tr], known[tr], k=100)}
+        models = {
+            "mlp": MLP(x[tr], off[tr], win[tr], known[tr]),
+            "linear": MLP(x[tr], off[tr], win[tr], known[tr], hidden=0),
+            "knn25": KNN(x[tr], win[tr], known[tr], k=25),
+            "knn100": KNN(x[tr], win[tr], known[tr], k=100),
+        }
         for name, m in models.items():
             p = m.p_win(x[te])
             auc0 = _auc(p[:, 0], win[te, 0])
@@ -186,14 +208,33 @@ def sim(x, off, win, known, seeds: list[int], tau: float) -> None:
     for s in seeds:
         for v in ("hard", "rl"):
             matrix.make_corrector = real
-            res[v].append(matrix.evaluate(Path("models/chain"), params, variant=v, episodes=100, seed=s, max_time=6.0,
-                                          disturbance=Disturbance.table2(1.0), outcomes=True,
-                                          corrector_dir=Path("models/corrector/rl") if v == "rl" else None)["success"])
+            res[v].append(
+                matrix.evaluate(
+                    Path("models/chain"),
+                    params,
+                    variant=v,
+                    episodes=100,
+                    seed=s,
+                    max_time=6.0,
+                    disturbance=Disturbance.table2(1.0),
+                    outcomes=True,
+                    corrector_dir=Path("models/corrector/rl") if v == "rl" else None,
+                )["success"]
+            )
         corr = picker_corrector(model, tau, cand)
         matrix.make_corrector = lambda v, c, d, corr=corr: corr
-        res["picker"].append(matrix.evaluate(Path("models/chain"), params, variant="bc", episodes=100, seed=s,
-                                             max_time=6.0, disturbance=Disturbance.table2(1.0),
-                                             outcomes=True)["success"])
+        res["picker"].append(
+            matrix.evaluate(
+                Path("models/chain"),
+                params,
+                variant="bc",
+                episodes=100,
+                seed=s,
+                max_time=6.0,
+                disturbance=Disturbance.table2(1.0),
+                outcomes=True,
+            )["success"]
+        )
         print(f"seed {s}: " + ", ".join(f"{k} {v[-1].mean():.2f}" for k, v in res.items()), flush=True)
     a = {k: np.concatenate(v).astype(int) for k, v in res.items()}
     for k in ("hard", "rl"):
@@ -209,7 +250,7 @@ if __name__ == "__main__":
         offline(*data)
     if "sim" in args:
         i = args.index("sim")
-        rest = args[i + 1:]
+        rest = args[i + 1 :]
         tau = float(rest[0].split("=")[1]) if rest and rest[0].startswith("tau=") else 0.5
         seeds = [int(a) for a in rest if not a.startswith("tau=")]
         sim(*data, seeds, tau)
