@@ -1,0 +1,68 @@
+"""Session 60 probe (issue 20, deliverable 4): does the robust chain's recipe hold on training seeds 0 and 2?
+
+The release's chain (``models/chain``) is ``train_robust`` with ``seed: 1`` (params.yaml) on the nominal experts of
+``models/experts`` (also seed 1). Its recipe has not been run on another seed since session 51's (an older one:
+then seed 0 Table 2 hard 0.497, seed 1 0.753, seed 2 0.697). Here :func:`train_robust_chain` runs the same params'
+robust legs (push-off, flight, landing, the raced hand-over leg) with training seed SEED from the same nominal
+experts into OUT, exactly as the stage does (``resume``: a finished leg is kept). Then the expert bars
+(``stages.eval_experts``: seeds 1000 / 2000 / 3000 x 100) and the chain with hard switching on fresh seeds x 100:
+nominal, Table 2, 2x Table 2, five jumps, paired against the release's chain on the same starts.
+
+Usage: python docs/probes/2026-12-25_s60_robust_seeds.py OUT SEED EVAL_SEED ...
+(session 60: /tmp/s60/chain_seed0 0 3801 3802 3803, then /tmp/s60/chain_seed2 2 3801 3802 3803)
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pipeline.config import EXPERTS_DIR, load_params
+from pipeline.evaluation.matrix import CONDITIONS, evaluate
+from pipeline.experts.train import train_robust_chain
+
+params = load_params(Path("params.yaml"))
+
+
+def main(out: Path, seed: int, seeds: list[int]) -> None:
+    t0 = time.time()
+    metas = train_robust_chain(params, Path(EXPERTS_DIR), out, seed=seed, resume=True)
+    print(f"robust chain, training seed {seed}: {time.time() - t0:.0f} s", flush=True)
+    for ph, m in metas.items():
+        sel = m.get("selected") or {}
+        print(f"  {ph}: {m['timesteps']:,} steps, kept {sel.get('timesteps')} ({sel.get('validation_success')})")
+        if "handover_race" in m:
+            print(f"  hand-over race: {m['handover_race']}", flush=True)
+    if not (out / "experts.json").exists():
+        subprocess.run(
+            [sys.executable, "-m", "stages.eval_experts", str(out), str(out / "experts.json"), "params.yaml"],
+            check=True,
+        )
+    for cond, (dist, cycles) in CONDITIONS.items():
+        res: dict[str, list[np.ndarray]] = {"release": [], f"seed {seed}": []}
+        for s in seeds:
+            for k, ctl in (("release", Path("models/chain")), (f"seed {seed}", out)):
+                r = evaluate(
+                    ctl,
+                    params,
+                    variant="hard",
+                    disturbance=dist,
+                    episodes=100,
+                    seed=s,
+                    max_time=params.evaluate.max_time,
+                    cycles=cycles,
+                    outcomes=True,
+                )
+                res[k].append(np.asarray(r["success"]).astype(int))
+        a = {k: np.concatenate(v) for k, v in res.items()}
+        d = a[f"seed {seed}"] - a["release"]
+        per = "; ".join(f"{k} {' / '.join(f'{x.mean():.2f}' for x in v)} ({a[k].mean():.3f})" for k, v in res.items())
+        print(f"hard, {cond}: {per}; difference {d.mean():+.3f} +- {d.std(ddof=1) / np.sqrt(d.size):.3f}", flush=True)
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]), int(sys.argv[2]), [int(a) for a in sys.argv[3:]])
