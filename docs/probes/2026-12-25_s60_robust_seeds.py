@@ -9,7 +9,8 @@ experts into OUT, exactly as the stage does (``resume``: a finished leg is kept)
 nominal, Table 2, 2x Table 2, five jumps, paired against the release's chain on the same starts.
 
 Usage: python docs/probes/2026-12-25_s60_robust_seeds.py OUT SEED EVAL_SEED ...
-(session 60: /tmp/s60/chain_seed0 0 3801 3802 3803, then /tmp/s60/chain_seed2 2 3801 3802 3803)
+(session 60: /tmp/s60/chain_seed0 0 3801 3802 3803, then /tmp/s60/chain_seed2 2 3801 3802 3803; then with
+PARAMS=/tmp/s60/params_flight_last.yaml, params.yaml with train.select.phases [landing]: /tmp/s60/chain_seed0_last 0 ...)
 """
 
 from __future__ import annotations
@@ -25,7 +26,11 @@ from pipeline.config import EXPERTS_DIR, load_params
 from pipeline.evaluation.matrix import CONDITIONS, evaluate
 from pipeline.experts.train import train_robust_chain
 
-params = load_params(Path("params.yaml"))
+import os  # noqa: E402
+
+#: env PARAMS=FILE: another params file (session 60: the flight leg without its validation selection)
+PARAMS = Path(os.environ.get("PARAMS", "params.yaml"))
+params = load_params(PARAMS)
 
 
 def main(out: Path, seed: int, seeds: list[int]) -> None:
@@ -39,7 +44,7 @@ def main(out: Path, seed: int, seeds: list[int]) -> None:
             print(f"  hand-over race: {m['handover_race']}", flush=True)
     if not (out / "experts.json").exists():
         subprocess.run(
-            [sys.executable, "-m", "stages.eval_experts", str(out), str(out / "experts.json"), "params.yaml"],
+            [sys.executable, "-m", "stages.eval_experts", str(out), str(out / "experts.json"), str(PARAMS)],
             check=True,
         )
     for cond, (dist, cycles) in CONDITIONS.items():
