@@ -19,17 +19,18 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 from pipeline.config import load_params
 from pipeline.envs.bank import load_bank
-from pipeline.evaluation.matrix import evaluate
+from pipeline.evaluation.compare import Entry, compare
 from pipeline.experts.train import _train_leg, copy_expert
-from pipeline.task.disturbance import NOMINAL, Disturbance
+
+sys.path.insert(0, str(Path(__file__).parent))
+robust_seeds = __import__("2026-12-25_s60_robust_seeds")
+report = robust_seeds.report
 
 params = load_params(Path("params.yaml"))
 CHAIN = Path("models/chain")
-CONDITIONS = {"table2": (Disturbance.table2(1.0), 1), "nominal": (NOMINAL, 1), "five": (NOMINAL, 5)}
+CONDITIONS = ("disturbed", "nominal", "nominal_5_cycles")  # Table 2, nominal, five jumps
 
 
 def train(out: Path, steps: int, seed: int) -> None:
@@ -69,37 +70,12 @@ def train(out: Path, steps: int, seed: int) -> None:
 
 
 def judge(out: Path, seeds: list[int]) -> None:
-    cells = {
-        "release hard": (CHAIN, "hard"),
-        "release rl": (CHAIN, "rl"),
-        "longer hard": (out, "hard"),
-        "longer rl": (out, "rl"),
-    }
-    for cond, (dist, cycles) in CONDITIONS.items():
-        res: dict[str, list[np.ndarray]] = {k: [] for k in cells}
-        for s in seeds:
-            for k, (ctl, v) in cells.items():
-                r = evaluate(
-                    ctl,
-                    params,
-                    variant=v,
-                    disturbance=dist,
-                    episodes=100,
-                    seed=s,
-                    max_time=params.evaluate.max_time,
-                    cycles=cycles,
-                    outcomes=True,
-                    corrector_dir=Path("models/corrector/rl") if v == "rl" else None,
-                )
-                res[k].append(np.asarray(r["success"]).astype(int))
-        a = {k: np.concatenate(v) for k, v in res.items()}
-        per = "; ".join(f"{k} {' / '.join(f'{x.mean():.2f}' for x in v)} ({a[k].mean():.3f})" for k, v in res.items())
-        pairs = "; ".join(
-            f"{v} {(a[f'longer {v}'] - a[f'release {v}']).mean():+.3f} +- "
-            f"{(a[f'longer {v}'] - a[f'release {v}']).std(ddof=1) / np.sqrt(a[f'release {v}'].size):.3f}"
-            for v in ("hard", "rl")
-        )
-        print(f"{cond}: {per}; longer - release: {pairs}", flush=True)
+    rl = Path("models/corrector/rl")
+    for v, corr in (("hard", None), ("rl", rl)):
+        entries = [Entry(f"release {v}", CHAIN, v, corr), Entry(f"longer {v}", out, v, corr)]
+        for cond in CONDITIONS:
+            res = compare(entries, params, condition=cond, seeds=seeds, max_time=params.evaluate.max_time)
+            report(res, cond)
 
 
 if __name__ == "__main__":

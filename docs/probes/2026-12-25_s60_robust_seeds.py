@@ -20,10 +20,9 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 from pipeline.config import EXPERTS_DIR, load_params
-from pipeline.evaluation.matrix import CONDITIONS, evaluate
+from pipeline.evaluation.compare import Entry, compare
+from pipeline.evaluation.matrix import CONDITIONS
 from pipeline.experts.train import train_robust_chain
 
 import os  # noqa: E402
@@ -39,7 +38,9 @@ def main(out: Path, seed: int, seeds: list[int]) -> None:
     print(f"robust chain, training seed {seed}: {time.time() - t0:.0f} s", flush=True)
     for ph, m in metas.items():
         sel = m.get("selected") or {}
-        print(f"  {ph}: {m['timesteps']:,} steps, kept {sel.get('timesteps')} ({sel.get('validation_success')})")
+        print(
+            f"  {ph}: {m['timesteps']:,} steps, kept {sel.get('timesteps')} ({sel.get('validation_success')})"
+        )
         if "handover_race" in m:
             print(f"  hand-over race: {m['handover_race']}", flush=True)
     if not (out / "experts.json").exists():
@@ -47,26 +48,22 @@ def main(out: Path, seed: int, seeds: list[int]) -> None:
             [sys.executable, "-m", "stages.eval_experts", str(out), str(out / "experts.json"), str(PARAMS)],
             check=True,
         )
-    for cond, (dist, cycles) in CONDITIONS.items():
-        res: dict[str, list[np.ndarray]] = {"release": [], f"seed {seed}": []}
-        for s in seeds:
-            for k, ctl in (("release", Path("models/chain")), (f"seed {seed}", out)):
-                r = evaluate(
-                    ctl,
-                    params,
-                    variant="hard",
-                    disturbance=dist,
-                    episodes=100,
-                    seed=s,
-                    max_time=params.evaluate.max_time,
-                    cycles=cycles,
-                    outcomes=True,
-                )
-                res[k].append(np.asarray(r["success"]).astype(int))
-        a = {k: np.concatenate(v) for k, v in res.items()}
-        d = a[f"seed {seed}"] - a["release"]
-        per = "; ".join(f"{k} {' / '.join(f'{x.mean():.2f}' for x in v)} ({a[k].mean():.3f})" for k, v in res.items())
-        print(f"hard, {cond}: {per}; difference {d.mean():+.3f} +- {d.std(ddof=1) / np.sqrt(d.size):.3f}", flush=True)
+    entries = [Entry("release", Path("models/chain")), Entry(f"seed {seed}", out)]
+    for cond in CONDITIONS:
+        report(
+            compare(entries, params, condition=cond, seeds=seeds, max_time=params.evaluate.max_time),
+            f"hard, {cond}",
+        )
+
+
+def report(res: dict, title: str) -> None:
+    """One line: each entry's success per seed (mean) and its paired difference from the first."""
+    rows = [
+        f"{e['label']} {' / '.join(f'{x:.2f}' for x in e['success_per_seed'])} ({e['success']:.3f})"
+        + (f", {e['diff']:+.3f} +- {e['diff_se_paired']:.3f}" if e["label"] != res["baseline"] else "")
+        for e in res["entries"]
+    ]
+    print(f"{title}: " + "; ".join(rows), flush=True)
 
 
 if __name__ == "__main__":
