@@ -265,7 +265,12 @@ robust:
   # All of it + transitions.settle_min_time 0.8 (docs/probes/2026-12-24_s51_seed1.patch, session 51), full dvc
   # repro per training seed, hard / rl: seed 0 Table 2 0.497 / 0.617, five jumps 0.983 / 0.977; seed 1 0.753 /
   # 0.803, five jumps 0.933 / 0.907 (released, session 52); seed 2 0.697 / 0.700, five jumps 0.517 / 0.480
-  flight: {omega_c: 5.0, weight_c: 1.0, posture_roll_pitch: 3.0, max_tilt_deg: 25.0, log_std: -1.5}
+  # keep_last: the leg keeps its last policy, not its best on train.select (the nominal flight keeps that): under
+  # the 25 deg bar the validation sits at 1.0 from the first updates, and training seed 0 kept step 4.9M of 8M, a
+  # flight that does not place the foot yet (five jumps 0.04). Keeping the last, hard switching on fresh seeds
+  # 3801-3803, training seeds 1 (the release: it kept the last already) / 0 / 2: Table 2 0.860 / 0.777 / 0.803 (0.860 /
+  # 0.717 / 0.787 keeping the best), five jumps 0.990 / 0.830 / 0.827 (0.990 / 0.040 / 0.800); session 60
+  flight: {omega_c: 5.0, weight_c: 1.0, posture_roll_pitch: 3.0, max_tilt_deg: 25.0, log_std: -1.5, keep_last: true}
   # the push-off's robust and hand-over legs score r_v's error as |v_base,xy|^2 + this x |v_CoM,xy|^2 (their
   # phases.pushoff.velocity_com; null: the phase's own 0). The nominal push-off keeps its reward, so the nominal
   # chain is the same (session 55 put it there too: the later jumps were lost). Probe (session 56, the release's

@@ -169,6 +169,38 @@ def test_the_flight_leg_places_the_foot_at_the_capture_point(base):
         )
 
 
+def test_the_flight_leg_keeps_its_last_policy(base):
+    """``robust.flight.keep_last``: the robust chain's flight leg trains off ``train.select`` (its 25 deg
+    validation saturates, so the best was the first of many ties: session 60), the nominal flight and the
+    landing leg keep their selection; off, every leg keeps its hash (the release's); on, the flight leg
+    and the legs after it are other experts, the push-off's robust leg and the nominal experts are not."""
+    from pipeline.config.schema import RobustFlightConfig
+    from pipeline.experts.train import params_hash
+
+    fl = RobustFlightConfig(omega_c=5.0, weight_c=1.0, posture_roll_pitch=3.0, max_tilt_deg=25.0)
+    off = dataclasses.replace(base, robust=dataclasses.replace(base.robust, flight=fl))
+    on = dataclasses.replace(
+        base, robust=dataclasses.replace(base.robust, flight=dataclasses.replace(fl, keep_last=True))
+    )
+    assert "flight" in base.train.select.phases
+    assert "flight" not in on.robust_leg("flight").train.select.phases
+    assert "flight" in off.robust_leg("flight").train.select.phases
+    assert on.robust_leg("landing").train.select == base.train.select
+    assert on.robust_leg("flight").phases == off.robust_leg("flight").phases  # the reward is the same
+    for ph in ("pushoff", "flight", "landing"):
+        assert params_hash(on, ph) == params_hash(off, ph)  # the nominal experts
+    legs = {
+        ph: [params_hash(p.robust_leg(ph), ph, robust_leg=True) for p in (on, off)]
+        for ph in ("pushoff", "flight", "landing")
+    }
+    assert legs["pushoff"][0] == legs["pushoff"][1]
+    assert legs["flight"][0] != legs["flight"][1] and legs["landing"][0] != legs["landing"][1]
+    hand = [
+        params_hash(p.robust_leg("pushoff"), "pushoff", robust_leg=True, handover=True) for p in (on, off)
+    ]
+    assert hand[0] != hand[1]  # the hand-over leg trains behind the new flight
+
+
 @pytest.mark.parametrize("key", ["omega_c", "weight_c", "posture_roll_pitch", "max_tilt_deg"])
 def test_a_robust_flight_setting_must_be_positive(key):
     from pipeline.config import load_raw, parse_params

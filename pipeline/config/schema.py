@@ -348,7 +348,13 @@ class RobustFlightConfig:
     ``max_tilt_deg`` (its validation selection; the experts' report keeps ``phases.success``), and PPO's
     exploration log std reset to ``log_std`` when the leg starts (the released flight's is ~-2.9: it
     does not find the tuck-and-swing that brings the foot forward). None: the flight's own value.
-    Probe: docs/experiments.md session 49 (Table 2, hard switching, +0.065 +- 0.018 paired)."""
+    Probe: docs/experiments.md session 49 (Table 2, hard switching, +0.065 +- 0.018 paired).
+
+    ``keep_last``: the leg keeps its last policy instead of its best on ``train.select``'s validation
+    (the nominal flight keeps its selection). Under the 25 deg bar that validation sits at 1.0 from
+    the leg's first updates, so the best is the first of many ties: on training seed 0 it kept step
+    4.9M of 8M, a flight that does not yet place the foot, and five jumps fell to 0.04
+    (docs/experiments.md session 60)."""
 
     capture_point: bool = True
     omega_c: float | None = None
@@ -356,6 +362,7 @@ class RobustFlightConfig:
     posture_roll_pitch: float | None = None
     max_tilt_deg: float | None = None
     log_std: float | None = None
+    keep_last: bool = False
 
     def __post_init__(self) -> None:
         for k in ("omega_c", "weight_c", "posture_roll_pitch", "max_tilt_deg"):
@@ -794,7 +801,8 @@ class Params:
         when set; for the flight, ``robust.flight`` when set (r_c on the capture point,
         its kernel and weight, the posture weight, the leg's own tilt bar); for the landing,
         ``robust.landing_min_knee`` as its ``settle.min_knee`` and ``robust.landing_max_speed`` as its
-        ``settle.max_speed``, each when set."""
+        ``settle.max_speed``, each when set. With ``robust.flight.keep_last`` the flight leg is off
+        ``train.select`` (it keeps its last policy)."""
         leg = self.finetune_leg(phase)
         rob = self.robust
         if rob is None:
@@ -815,6 +823,10 @@ class Params:
             if fl.max_tilt_deg is not None:
                 success = dataclasses.replace(leg.phases.success, flight_max_tilt_deg=fl.max_tilt_deg)
                 leg = dataclasses.replace(leg, phases=dataclasses.replace(leg.phases, success=success))
+            sel = leg.train.select
+            if fl.keep_last and sel is not None and phase in sel.phases:
+                sel = dataclasses.replace(sel, phases=tuple(p for p in sel.phases if p != phase))
+                leg = dataclasses.replace(leg, train=dataclasses.replace(leg.train, select=sel))
             return leg
         if phase == "pushoff" and rob.pushoff_velocity_com is not None:
             cfg = dataclasses.replace(leg.phase(phase), velocity_com=rob.pushoff_velocity_com)

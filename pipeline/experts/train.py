@@ -92,6 +92,8 @@ def _robust_spec(
     d = asdict(params.robust)
     if d["flight"] is None or (phase == "pushoff" and not handover):
         del d["flight"]
+    elif not d["flight"]["keep_last"]:  # off: the legs trained before it keep their hashes
+        del d["flight"]["keep_last"]
     race = d.pop("handover_race")  # how the hand-over leg is chosen, not how a run trains (its meta says) ...
     if handover and race["every"] is not None:  # ... but a run that keeps its best on the chain is another
         d["handover_select"] = {k: race[k] for k in ("every", "episodes", "seed", "cycles")}
