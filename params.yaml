@@ -238,6 +238,13 @@ robust:
   # of seed `seed` (no other stage draws it): `cycles` nominal jump cycles + one Table 2 cycle, the highest
   # sum wins (pipeline.experts.train._train_handover_leg)
   handover_race: {seeds: 3, stride: 1000, episodes: 100, seed: 6000, cycles: 5}
+  # whole robust chains trained, training seeds seed, seed + draw_stride, ... (1: one chain, into models/chain/<phase>;
+  # more: each in models/chain/draws/seed_<s>/, not a DVC out): the one with the best handover_race figures (its
+  # seed-6000 validation chains, five nominal cycles + one Table 2 cycle) is the chain. Session 60: those figures
+  # ranked the draws of training seeds 0 / 1 / 2 as fresh evaluation seeds did. Each draw costs the whole leg
+  # sequence again (~30 min here, docs/experiments.md session 61): 3 draws put dvc repro at ~2 h, over issue 20's 45 min
+  draws: 1
+  draw_stride: 1
   # the landing leg settles only with the knee (q5) bent >= this (rad; its `settle.min_knee`, the success
   # bonus paid in the share q5 / this): its hand-over stays crouched for the next push-off while it learns
   # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46; the release's): at +4M no effect

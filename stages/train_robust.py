@@ -37,6 +37,14 @@ def main(params_path: str = "params.yaml") -> None:
     if k > 0:
         for phase, m in metas.items():
             print(f"chain {phase}: robust leg to {m['timesteps']:,} steps (Table 2 x U(0, {k:g}))")
+        draws = metas["pushoff"].get("chain_draws")
+        if draws is not None:  # robust.draws > 1
+            for r in draws["draws"]:
+                print(
+                    f"chain draw seed {r['seed']}: five nominal cycles {r['nominal_cycles_success']:.2f}, "
+                    f"Table 2 {r['table2_success']:.2f} (validation, hard switching)"
+                )
+            print(f"chain: draw seed {draws['winner']} kept (models/chain/draws/seed_*/ hold them all)")
     else:
         print(f"chain: the nominal experts of {NOMINAL} (robust.scale_max 0)")
 

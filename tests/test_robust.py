@@ -2,6 +2,7 @@
 the starts are exactly the nominal ones (the paper's chain, and every expert trained before)."""
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -210,3 +211,56 @@ def test_a_robust_flight_setting_must_be_positive(key):
     raw["robust"]["flight"] = {key: 0.0}
     with pytest.raises(ConfigError, match=f"robust.flight.{key}"):
         parse_params(raw)
+
+
+@pytest.mark.parametrize("knob", ["draws", "draw_stride"])
+def test_a_draw_count_must_be_positive(knob):
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["robust"][knob] = 0
+    with pytest.raises(ConfigError, match=f"robust.{knob}"):
+        parse_params(raw)
+
+
+def test_the_best_of_several_robust_chain_draws_is_the_chain(tmp_path):
+    """``robust.draws``: whole robust chains with training seeds ``seed``, ``seed + draw_stride``, each
+    kept in ``<chain>/draws/seed_<s>``; the one with the best chain figures on the validation starts is
+    copied into ``<chain>/<phase>`` with every draw's figures in its meta; each leg keeps the hash it has
+    without draws, and a resumed run trains nothing again."""
+    from pipeline.config import PhaseBudget
+    from pipeline.experts.train import DRAWS_DIR, params_hash, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    race = dataclasses.replace(p.robust.handover_race, episodes=10, cycles=2)
+    rob = dataclasses.replace(
+        p.robust,
+        timesteps_smoke=budget,
+        handover_timesteps_smoke=0,
+        handover_race=race,
+        draws=2,
+        draw_stride=5,
+    )
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    chain = tmp_path / "chain"
+    metas = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10)
+    rec = metas["pushoff"]["chain_draws"]
+    assert [r["seed"] for r in rec["draws"]] == [3, 8]
+    best = max(rec["draws"], key=lambda r: r["score"])
+    assert rec["winner"] == best["seed"]
+    for r in rec["draws"]:
+        assert r["score"] == pytest.approx(r["nominal_cycles_success"] + r["table2_success"])
+    won = chain / DRAWS_DIR / f"seed_{rec['winner']}"
+    for ph in ("pushoff", "flight", "landing"):
+        assert (chain / ph / "model.zip").read_bytes() == (won / ph / "model.zip").read_bytes()
+        meta = json.loads((chain / ph / "meta.json").read_text())
+        assert meta["chain_draws"] == rec and meta["seed"] == metas[ph]["seed"]
+        one = dataclasses.replace(p, robust=dataclasses.replace(rob, draws=1))
+        assert meta["params_hash"] == params_hash(one.robust_leg(ph), ph, robust_leg=True)
+    stamp = {f: f.stat().st_mtime_ns for f in (chain / DRAWS_DIR).rglob("model.zip")}
+    again = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10, resume=True)
+    assert again["pushoff"]["chain_draws"] == rec
+    assert {f: f.stat().st_mtime_ns for f in (chain / DRAWS_DIR).rglob("model.zip")} == stamp

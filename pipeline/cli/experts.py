@@ -129,11 +129,16 @@ def train_robust_cmd(
     profile: str | None = typer.Option(None, help="smoke or full (default: params profile)."),
     seed: int | None = typer.Option(None, help="Seed (default: params seed; the legs use seed + 4, 5, 6)."),
     resume: bool = typer.Option(False, "--resume", help="Keep finished legs; continue from checkpoints."),
+    draws: int | None = typer.Option(
+        None, min=1, help="Whole chains to train, the best on validation kept (default: params robust.draws)."
+    ),
     params: Path = PARAMS_OPT,
 ) -> None:
     """The robust chain (params ``robust``): PPO goes on from each NOMINAL expert in chain order, the
     push-off from Table 2 x U(0, scale_max) crouches, the flight from its takeoffs, the landing from
-    those touchdowns. ``scale_max`` 0 copies NOMINAL."""
+    those touchdowns. ``scale_max`` 0 copies NOMINAL. With ``robust.draws`` > 1, that many chains
+    (training seeds SEED, SEED + draw_stride, ...) in OUT/draws/, the best on the chain's validation
+    starts copied into OUT."""
     import dataclasses
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -145,6 +150,10 @@ def train_robust_cmd(
     if profile is not None:
         p = dataclasses.replace(p, profile=profile)
         p.profile_value(0, 0)  # an unknown profile: one clear error before any work
+    if draws is not None:
+        if p.robust is None:
+            raise JumpError("--draws needs params.yaml's 'robust' block")
+        p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draws=draws))
     with Progress(
         TextColumn("[bold]{task.description}[/]"),
         BarColumn(),
@@ -167,6 +176,13 @@ def train_robust_cmd(
         )
     for ph, m in metas.items():
         console.print(f"{ph}: {m['timesteps']:,} steps -> {out / ph}")
+    rec = metas["pushoff"].get("chain_draws")
+    for r in rec["draws"] if rec else []:
+        won = " (kept)" if r["seed"] == rec["winner"] else ""
+        console.print(
+            f"draw seed {r['seed']}: five nominal cycles {r['nominal_cycles_success']:.2f}, "
+            f"Table 2 {r['table2_success']:.2f}{won}"
+        )
 
 
 @app.command("eval-expert")

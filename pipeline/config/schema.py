@@ -401,6 +401,13 @@ class RobustConfig:
     landing_max_speed: float | None = None
     #: the flight leg's foot placement (None: the flight's fine-tune as it is); :class:`RobustFlightConfig`
     flight: RobustFlightConfig | None = None
+    #: whole robust chains trained (1: one), training seeds ``seed``, ``seed + draw_stride``, ...; the one
+    #: with the best chain figures on ``handover_race``'s validation starts is the chain
+    #: (:func:`pipeline.experts.train.train_robust_chain`; the RL Zoo's several runs judged on a
+    #: validation set, issue 20 deliverable 4). Not in any leg's hash: a draw is the recipe's own leg
+    #: with another seed
+    draws: int = 1
+    draw_stride: int = 1
     #: the push-off's robust and hand-over legs score r_v's error as |v_base,xy|^2 + this x |v_CoM,xy|^2
     #: (their ``phases.pushoff.velocity_com``; None: the phase's own): the nominal push-off keeps its
     #: reward, so ``dvc repro`` goes on from the same nominal chain (:meth:`Params.robust_leg`;
@@ -418,6 +425,9 @@ class RobustConfig:
                 n = getattr(getattr(self, f"timesteps_{prof}"), ph)
                 if n <= 0:
                     raise ConfigError(f"params.yaml: 'robust.timesteps_{prof}.{ph}' must be > 0, got {n}")
+        for name in ("draws", "draw_stride"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"params.yaml: 'robust.{name}' must be >= 1, got {getattr(self, name)}")
         if self.landing_min_knee is not None and not self.landing_min_knee > 0:
             raise ConfigError(
                 f"params.yaml: 'robust.landing_min_knee' must be > 0 rad or null, got {self.landing_min_knee}"

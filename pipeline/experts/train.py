@@ -94,6 +94,7 @@ def _robust_spec(
         del d["flight"]
     elif not d["flight"]["keep_last"]:  # off: the legs trained before it keep their hashes
         del d["flight"]["keep_last"]
+    del d["draws"], d["draw_stride"]  # which chain is kept, not how a leg trains (the chain's meta says)
     race = d.pop("handover_race")  # how the hand-over leg is chosen, not how a run trains (its meta says) ...
     if handover and race["every"] is not None:  # ... but a run that keeps its best on the chain is another
         d["handover_select"] = {k: race[k] for k in ("every", "episodes", "seed", "cycles")}
@@ -612,8 +613,10 @@ def train_robust_chain(
 
     Trained from scratch on the wide starts the landing never learned to settle (docs/experiments.md
     2026-12-18); going on from the nominal chain it keeps its nominal skill. With ``scale_max`` 0
-    the nominal experts are copied (:func:`copy_expert`): the paper's chain. ``progress(phase)``, when
-    given, returns the progress callback of that leg. Returns each phase's meta."""
+    the nominal experts are copied (:func:`copy_expert`): the paper's chain. With ``robust.draws`` > 1,
+    :func:`_train_draws`: that many whole chains, the best on the chain's validation starts kept.
+    ``progress(phase)``, when given, returns the progress callback of that leg. Returns each phase's
+    meta."""
     nominal, out_dir = Path(nominal), Path(out_dir)
     rob = params.robust
     if rob is None or rob.scale_max <= 0:
@@ -623,6 +626,76 @@ def train_robust_chain(
     for phase in PHASES:
         if not (nominal / phase / "model.zip").is_file():
             raise JumpError(f"the robust chain goes on from the nominal one: no {phase} expert in {nominal}")
+    if rob.draws > 1:
+        return _train_draws(params, nominal, out_dir, seed, resume, num_envs, progress)
+    return _train_one_chain(params, nominal, out_dir, seed, resume, num_envs, progress)
+
+
+#: with ``robust.draws`` > 1, draw ``s`` of the robust chain is trained in ``<chain>/DRAWS_DIR/seed_<s>``
+DRAWS_DIR = "draws"
+
+
+def draw_seeds(params: Params, seed: int) -> list[int]:
+    """The training seeds of the robust chain's draws for training seed ``seed`` (``robust.draws``):
+    ``seed``, then ``robust.draw_stride`` apart."""
+    rob = params.robust
+    n, stride = (1, 1) if rob is None else (rob.draws, rob.draw_stride)
+    return [seed + k * stride for k in range(n)]
+
+
+def _train_draws(
+    params: Params,
+    nominal: Path,
+    out_dir: Path,
+    seed: int,
+    resume: bool,
+    num_envs: int | None,
+    progress: Any,
+) -> dict[str, dict[str, Any]]:
+    """``robust.draws`` whole robust chains (:func:`_train_one_chain`), training seeds
+    :func:`draw_seeds`, each into ``out_dir/draws/seed_<s>`` (kept; a complete one is not rerun on
+    resume), judged on the chain (:func:`_chain_figures`: ``robust.handover_race``'s validation seed,
+    hard switching, its nominal cycles + one Table 2 cycle; with a hand-over leg, the figures its race
+    already measured for its winner). The best draw (a tie: the first) is copied into
+    ``out_dir/<phase>``, each phase's meta with ``chain_draws`` (every draw's figures, the winner).
+    Session 60: the three draws of training seeds 0 / 1 / 2 ranked on those figures as on fresh
+    evaluation seeds. Returns the winner's metas."""
+    runs: list[dict[str, Any]] = []
+    for s in draw_seeds(params, seed):
+        d = out_dir / DRAWS_DIR / f"seed_{s}"
+        metas = _train_one_chain(params, nominal, d, s, resume, num_envs, progress)
+        race = metas["pushoff"].get("handover_race")
+        if race is not None:
+            fig = next(r for r in race["runs"] if r["seed"] == race["winner"])
+            fig = {k: fig[k] for k in ("nominal_cycles_success", "table2_success", "score")}
+        else:
+            fig = _chain_figures(params, {k: load_expert(d / ph) for k, ph in enumerate(PHASES, 1)})
+        runs.append({"seed": s, **fig})
+    win = max(range(len(runs)), key=lambda i: (runs[i]["score"], -i))
+    src = out_dir / DRAWS_DIR / f"seed_{runs[win]['seed']}"
+    record = {"draws": runs, "winner": runs[win]["seed"]}
+    metas = {}
+    for phase in PHASES:
+        copy_expert(src / phase, out_dir / phase)
+        meta = {**json.loads((src / phase / "meta.json").read_text()), "chain_draws": record}
+        tmp = out_dir / phase / "meta.json.tmp"
+        tmp.write_text(json.dumps(meta, indent=2) + "\n")
+        tmp.replace(out_dir / phase / "meta.json")
+        metas[phase] = meta
+    return metas
+
+
+def _train_one_chain(
+    params: Params,
+    nominal: Path,
+    out_dir: Path,
+    seed: int,
+    resume: bool,
+    num_envs: int | None,
+    progress: Any,
+) -> dict[str, dict[str, Any]]:
+    """One robust chain, training seed ``seed``, into ``out_dir/<phase>`` (:func:`train_robust_chain`)."""
+    rob = params.robust
     metas: dict[str, dict[str, Any]] = {}
     handover = params.handover_budget()
     #: where each leg's expert goes; the flight's bank comes from the push-off's robust leg
