@@ -224,6 +224,48 @@ def test_a_draw_count_must_be_positive(knob):
         parse_params(raw)
 
 
+@pytest.mark.parametrize("value", [-0.1, 1.5])
+def test_a_draw_stop_share_must_be_a_share(value):
+    from pipeline.config import load_raw, parse_params
+    from pipeline.errors import ConfigError
+
+    raw = load_raw(ROOT / "params.yaml")
+    raw["robust"]["draw_stop_cycles"] = value
+    with pytest.raises(ConfigError, match="robust.draw_stop_cycles"):
+        parse_params(raw)
+
+
+def test_no_draw_is_trained_after_one_good_enough(tmp_path):
+    """``robust.draw_stop_cycles``: with the first draw's validation chains at or above it, the other
+    draws are not trained; that draw is the chain and its record names the rule."""
+    from pipeline.config import PhaseBudget
+    from pipeline.experts.train import DRAWS_DIR, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = load_params(ROOT / "params.yaml")
+    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
+    race = dataclasses.replace(p.robust.handover_race, episodes=10, cycles=2)
+    rob = dataclasses.replace(
+        p.robust,
+        timesteps_smoke=budget,
+        handover_timesteps_smoke=0,
+        handover_race=race,
+        draws=3,
+        draw_stride=5,
+        draw_stop_cycles=0.0,  # any first draw is good enough
+    )
+    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    chain = tmp_path / "chain"
+    metas = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10)
+    rec = metas["pushoff"]["chain_draws"]
+    assert [r["seed"] for r in rec["draws"]] == [3]
+    assert rec["winner"] == 3 and rec["stop_cycles"] == 0.0
+    assert sorted(d.name for d in (chain / DRAWS_DIR).iterdir()) == ["seed_3"]
+    won = chain / DRAWS_DIR / "seed_3"
+    for ph in ("pushoff", "flight", "landing"):
+        assert (chain / ph / "model.zip").read_bytes() == (won / ph / "model.zip").read_bytes()
+
+
 def test_the_best_of_several_robust_chain_draws_is_the_chain(tmp_path):
     """``robust.draws``: whole robust chains with training seeds ``seed``, ``seed + draw_stride``, each
     kept in ``<chain>/draws/seed_<s>``; the one with the best chain figures on the validation starts is

@@ -132,13 +132,20 @@ def train_robust_cmd(
     draws: int | None = typer.Option(
         None, min=1, help="Whole chains to train, the best on validation kept (default: params robust.draws)."
     ),
+    draw_stop_cycles: float | None = typer.Option(
+        None,
+        min=0.0,
+        max=1.0,
+        help="Stop drawing once a draw completes this share of the validation's nominal cycles "
+        "(default: params robust.draw_stop_cycles).",
+    ),
     params: Path = PARAMS_OPT,
 ) -> None:
     """The robust chain (params ``robust``): PPO goes on from each NOMINAL expert in chain order, the
     push-off from Table 2 x U(0, scale_max) crouches, the flight from its takeoffs, the landing from
     those touchdowns. ``scale_max`` 0 copies NOMINAL. With ``robust.draws`` > 1, that many chains
     (training seeds SEED, SEED + draw_stride, ...) in OUT/draws/, the best on the chain's validation
-    starts copied into OUT."""
+    starts copied into OUT (with ``robust.draw_stop_cycles``, no more draws after a good enough one)."""
     import dataclasses
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -154,6 +161,10 @@ def train_robust_cmd(
         if p.robust is None:
             raise JumpError("--draws needs params.yaml's 'robust' block")
         p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draws=draws))
+    if draw_stop_cycles is not None:
+        if p.robust is None:
+            raise JumpError("--draw-stop-cycles needs params.yaml's 'robust' block")
+        p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draw_stop_cycles=draw_stop_cycles))
     with Progress(
         TextColumn("[bold]{task.description}[/]"),
         BarColumn(),

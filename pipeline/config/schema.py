@@ -408,6 +408,11 @@ class RobustConfig:
     #: with another seed
     draws: int = 1
     draw_stride: int = 1
+    #: stop drawing once a draw's validation chains (``handover_race``'s seed) complete five nominal cycles
+    #: (``handover_race.cycles``) at least this often (None: train all ``draws``): ``draws`` is then the cap.
+    #: Session 62: of eight draws the three at 0.96-1.00 there gave five jumps 0.95-0.99 on fresh seeds, the
+    #: other five (0.21-0.90) 0.20-0.85. Not in any leg's hash either
+    draw_stop_cycles: float | None = None
     #: the push-off's robust and hand-over legs score r_v's error as |v_base,xy|^2 + this x |v_CoM,xy|^2
     #: (their ``phases.pushoff.velocity_com``; None: the phase's own): the nominal push-off keeps its
     #: reward, so ``dvc repro`` goes on from the same nominal chain (:meth:`Params.robust_leg`;
@@ -428,6 +433,9 @@ class RobustConfig:
         for name in ("draws", "draw_stride"):
             if getattr(self, name) < 1:
                 raise ConfigError(f"params.yaml: 'robust.{name}' must be >= 1, got {getattr(self, name)}")
+        if self.draw_stop_cycles is not None and not 0.0 <= self.draw_stop_cycles <= 1.0:
+            v = self.draw_stop_cycles
+            raise ConfigError(f"params.yaml: 'robust.draw_stop_cycles' must be in [0, 1] or null, got {v}")
         if self.landing_min_knee is not None and not self.landing_min_knee > 0:
             raise ConfigError(
                 f"params.yaml: 'robust.landing_min_knee' must be > 0 rad or null, got {self.landing_min_knee}"

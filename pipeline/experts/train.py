@@ -94,7 +94,8 @@ def _robust_spec(
         del d["flight"]
     elif not d["flight"]["keep_last"]:  # off: the legs trained before it keep their hashes
         del d["flight"]["keep_last"]
-    del d["draws"], d["draw_stride"]  # which chain is kept, not how a leg trains (the chain's meta says)
+    # which chain is kept, not how a leg trains (the chain's meta says)
+    del d["draws"], d["draw_stride"], d["draw_stop_cycles"]
     race = d.pop("handover_race")  # how the hand-over leg is chosen, not how a run trains (its meta says) ...
     if handover and race["every"] is not None:  # ... but a run that keeps its best on the chain is another
         d["handover_select"] = {k: race[k] for k in ("every", "episodes", "seed", "cycles")}
@@ -658,10 +659,15 @@ def _train_draws(
     hard switching, its nominal cycles + one Table 2 cycle; with a hand-over leg, the figures its race
     already measured for its winner). The best draw (a tie: the first) is copied into
     ``out_dir/<phase>``, each phase's meta with ``chain_draws`` (every draw's figures, the winner).
+    With ``robust.draw_stop_cycles`` no draw is trained after one whose validation chains complete
+    their nominal cycles at least that often (``draws`` is the cap; the record names the rule).
     Session 60: the three draws of training seeds 0 / 1 / 2 ranked on those figures as on fresh
     evaluation seeds. Returns the winner's metas."""
     runs: list[dict[str, Any]] = []
+    stop = params.robust.draw_stop_cycles
     for s in draw_seeds(params, seed):
+        if stop is not None and runs and max(r["nominal_cycles_success"] for r in runs) >= stop:
+            break  # a draw is good enough already (robust.draw_stop_cycles)
         d = out_dir / DRAWS_DIR / f"seed_{s}"
         metas = _train_one_chain(params, nominal, d, s, resume, num_envs, progress)
         race = metas["pushoff"].get("handover_race")
@@ -674,6 +680,8 @@ def _train_draws(
     win = max(range(len(runs)), key=lambda i: (runs[i]["score"], -i))
     src = out_dir / DRAWS_DIR / f"seed_{runs[win]['seed']}"
     record = {"draws": runs, "winner": runs[win]["seed"]}
+    if stop is not None:
+        record["stop_cycles"] = stop
     metas = {}
     for phase in PHASES:
         copy_expert(src / phase, out_dir / phase)
