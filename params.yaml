@@ -242,13 +242,15 @@ robust:
   # more: each in models/chain/draws/seed_<s>/, not a DVC out): the one with the best handover_race figures (its
   # seed-6000 validation chains, five nominal cycles + one Table 2 cycle) is the chain. Session 60: those figures
   # ranked the draws of training seeds 0 / 1 / 2 as fresh evaluation seeds did. Each draw costs the whole leg
-  # sequence again (~30 min here, docs/experiments.md session 61): 3 draws put dvc repro at ~2 h, over issue 20's 45 min
-  draws: 1
+  # sequence again (~22 min alone, docs/experiments.md session 62). Session 62, eight draws: one draw keeps five
+  # jumps >= 0.95 on fresh seeds 3 times in 8; 3 draws with draw_stop_cycles below keep such a draw for every
+  # training seed 0-5 (1: the release's, one draw; ~2 draws on average, ~44 min)
+  draws: 3
   draw_stride: 1
   # with draws > 1: no draw after one whose validation chains complete five nominal cycles at least this often
   # (null: all of them; draws is then the cap). Session 62, eight draws of this recipe: the three at 0.96-1.00
   # there gave five jumps 0.95-0.99 on fresh seeds, the five at 0.21-0.90 gave 0.20-0.85 (docs/experiments.md)
-  draw_stop_cycles: null
+  draw_stop_cycles: 0.95
   # the landing leg settles only with the knee (q5) bent >= this (rad; its `settle.min_knee`, the success
   # bonus paid in the share q5 / this): its hand-over stays crouched for the next push-off while it learns
   # the disturbed touchdowns. null: the landing's own rule. 0.3 (session 46; the release's): at +4M no effect
