@@ -36,10 +36,16 @@ def test_release_folder_is_complete():
         handover_leg = ph == "pushoff" and "handovers_of" in meta
         assert (RELEASE / ph / "start_bank.npz").exists() == (ph != "pushoff" or handover_leg), ph
         # the robust chain: each expert went on from the nominal one (train_robust); a hand-over leg
-        # went on from the push-off's robust leg
+        # went on from the push-off's robust leg, in the chain it was drawn in (robust.draws > 1: the
+        # kept draw's folder, models/chain/draws/seed_<winner>, which chain_draws names)
+        draws = meta.get("chain_draws")
+        chain = f"models/chain/draws/seed_{draws['winner']}" if draws else "models/chain"
         assert meta["robust_from"] == (
-            f"models/chain/pushoff/{HANDOVER_BASE}" if handover_leg else f"models/experts/{ph}"
+            f"{chain}/pushoff/{HANDOVER_BASE}" if handover_leg else f"models/experts/{ph}"
         ), ph
+        if handover_leg:
+            legs = [f"{chain}/pushoff/{HANDOVER_BASE}", f"{chain}/flight", f"{chain}/landing"]
+            assert meta["handovers_of"] == legs
     # the nominal crouch-trained push-off, then its repeat leg (nominal), then the robust leg
     crouch = json.loads((RELEASE / "pushoff_crouch/meta.json").read_text())
     pushoff = json.loads((RELEASE / "pushoff/meta.json").read_text())
