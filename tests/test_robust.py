@@ -235,26 +235,32 @@ def test_a_draw_stop_share_must_be_a_share(value):
         parse_params(raw)
 
 
-def test_no_draw_is_trained_after_one_good_enough(tmp_path):
-    """``robust.draw_stop_cycles``: with the first draw's validation chains at or above it, the other
-    draws are not trained; that draw is the chain and its record names the rule."""
+def _tiny_draws_params(*, draws: int, stop: float | None):
+    """params.yaml at smoke size for whole-chain draws: 640 steps a leg, no hand-over leg, a 10-episode,
+    2-cycle validation race, training seeds 3, 8, ... (``draw_stride`` 5), ``draw_stop_cycles`` ``stop``."""
     from pipeline.config import PhaseBudget
-    from pipeline.experts.train import DRAWS_DIR, train_robust_chain
-    from tests.conftest import RELEASE
 
     p = load_params(ROOT / "params.yaml")
-    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
     race = dataclasses.replace(p.robust.handover_race, episodes=10, cycles=2)
     rob = dataclasses.replace(
         p.robust,
-        timesteps_smoke=budget,
+        timesteps_smoke=PhaseBudget(pushoff=640, flight=640, landing=640),
         handover_timesteps_smoke=0,
         handover_race=race,
-        draws=3,
+        draws=draws,
         draw_stride=5,
-        draw_stop_cycles=0.0,  # any first draw is good enough
+        draw_stop_cycles=stop,
     )
-    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    return dataclasses.replace(p, profile="smoke", robust=rob)
+
+
+def test_no_draw_is_trained_after_one_good_enough(tmp_path):
+    """``robust.draw_stop_cycles``: with the first draw's validation chains at or above it, the other
+    draws are not trained; that draw is the chain and its record names the rule."""
+    from pipeline.experts.train import DRAWS_DIR, train_robust_chain
+    from tests.conftest import RELEASE
+
+    p = _tiny_draws_params(draws=3, stop=0.0)  # any first draw is good enough
     chain = tmp_path / "chain"
     metas = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10)
     rec = metas["pushoff"]["chain_draws"]
@@ -271,22 +277,11 @@ def test_the_best_of_several_robust_chain_draws_is_the_chain(tmp_path):
     kept in ``<chain>/draws/seed_<s>``; the one with the best chain figures on the validation starts is
     copied into ``<chain>/<phase>`` with every draw's figures in its meta; each leg keeps the hash it has
     without draws, and a resumed run trains nothing again."""
-    from pipeline.config import PhaseBudget
     from pipeline.experts.train import DRAWS_DIR, params_hash, train_robust_chain
     from tests.conftest import RELEASE
 
-    p = load_params(ROOT / "params.yaml")
-    budget = PhaseBudget(pushoff=640, flight=640, landing=640)
-    race = dataclasses.replace(p.robust.handover_race, episodes=10, cycles=2)
-    rob = dataclasses.replace(
-        p.robust,
-        timesteps_smoke=budget,
-        handover_timesteps_smoke=0,
-        handover_race=race,
-        draws=2,
-        draw_stride=5,
-    )
-    p = dataclasses.replace(p, profile="smoke", robust=rob)
+    # no stop rule (params.yaml has one): both draws are trained whatever the first one scores
+    p = _tiny_draws_params(draws=2, stop=None)
     chain = tmp_path / "chain"
     metas = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10)
     rec = metas["pushoff"]["chain_draws"]
@@ -300,7 +295,7 @@ def test_the_best_of_several_robust_chain_draws_is_the_chain(tmp_path):
         assert (chain / ph / "model.zip").read_bytes() == (won / ph / "model.zip").read_bytes()
         meta = json.loads((chain / ph / "meta.json").read_text())
         assert meta["chain_draws"] == rec and meta["seed"] == metas[ph]["seed"]
-        one = dataclasses.replace(p, robust=dataclasses.replace(rob, draws=1))
+        one = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draws=1))
         assert meta["params_hash"] == params_hash(one.robust_leg(ph), ph, robust_leg=True)
     stamp = {f: f.stat().st_mtime_ns for f in (chain / DRAWS_DIR).rglob("model.zip")}
     again = train_robust_chain(p, RELEASE / "nominal", chain, seed=3, num_envs=10, resume=True)
