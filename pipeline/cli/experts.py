@@ -157,14 +157,13 @@ def train_robust_cmd(
     if profile is not None:
         p = dataclasses.replace(p, profile=profile)
         p.profile_value(0, 0)  # an unknown profile: one clear error before any work
-    if draws is not None:
+    over = {"draws": draws, "draw_stop_cycles": draw_stop_cycles}
+    over = {k: v for k, v in over.items() if v is not None}
+    if over:
         if p.robust is None:
-            raise JumpError("--draws needs params.yaml's 'robust' block")
-        p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draws=draws))
-    if draw_stop_cycles is not None:
-        if p.robust is None:
-            raise JumpError("--draw-stop-cycles needs params.yaml's 'robust' block")
-        p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, draw_stop_cycles=draw_stop_cycles))
+            flags = ", ".join("--" + k.replace("_", "-") for k in over)
+            raise JumpError(f"{flags}: params.yaml has no 'robust' block")
+        p = dataclasses.replace(p, robust=dataclasses.replace(p.robust, **over))
     with Progress(
         TextColumn("[bold]{task.description}[/]"),
         BarColumn(),
